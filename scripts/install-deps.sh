@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Installs the Debian packages antservo needs to build, test and plot.
+# Safe to run repeatedly; skips apt when everything is already present.
+set -euo pipefail
+pkgs=(
+  build-essential cmake pkg-config
+  libeigen3-dev libyaml-cpp-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  gnuplot-nox
+  libsimbody-dev libsundials-dev
+)
+missing=()
+for p in "${pkgs[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all packages present"
+  exit 0
+fi
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO=sudo; fi
+echo "install-deps: installing ${missing[*]}"
+$SUDO apt-get update -qq
+DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,114 @@
+#include "cli/arguments.hpp"
+
+#include <cmath>
+#include <cstdlib>
+
+#include "model/model_loader.hpp"
+
+namespace antservo::cli {
+
+const char* const kModelOptionsHelp =
+    "  MODEL.yaml           a model file, or a built-in model name: dsn64m-azimuth,\n"
+    "                       dsn64m-elevation, dsn70m-azimuth, dsn70m-elevation\n"
+    "  --modes N            structure modes to keep, 1..listed (default: all listed);\n"
+    "                       dropped modal inertia goes to J_B, dropped a_i to a0\n"
+    "  --damping Z          modal damping ratio (default: the file's structural_damping;\n"
+    "                       the report ran 0, its best estimate is 0.003)\n"
+    "  --set KEY=VALUE      override a model-file key before validation (repeatable);\n"
+    "                       KEY is a top-level key or dotted (rate_loop.K_r), VALUE is\n"
+    "                       YAML: --set mode_frequencies=[14.791,17.693,21.74,21.8,25.6]\n";
+
+std::string Arguments::get(const std::string& opt, const std::string& fallback) const {
+  auto range = options.equal_range(opt);
+  if (range.first == range.second) return fallback;
+  auto last = range.second;
+  --last;
+  return last->second;
+}
+
+std::vector<std::string> Arguments::all(const std::string& opt) const {
+  std::vector<std::string> v;
+  for (auto [it, end] = options.equal_range(opt); it != end; ++it) v.push_back(it->second);
+  return v;
+}
+
+int Arguments::get_int(const std::string& opt, int fallback) const {
+  if (!has(opt)) return fallback;
+  const std::string s = get(opt, "");
+  char* end = nullptr;
+  const long v = std::strtol(s.c_str(), &end, 10);
+  if (s.empty() || *end != '\0') throw UsageError(opt + " expects an integer, got '" + s + "'");
+  return static_cast<int>(v);
+}
+
+double Arguments::get_double(const std::string& opt, double fallback) const {
+  if (!has(opt)) return fallback;
+  const std::string s = get(opt, "");
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (s.empty() || *end != '\0' || !std::isfinite(v)) throw UsageError(opt + " expects a number, got '" + s + "'");
+  return v;
+}
+
+Arguments parse(int argc, char** argv, int first, const std::set<std::string>& valued,
+                const std::set<std::string>& flags) {
+  Arguments a;
+  for (int i = first; i < argc; ++i) {
+    std::string arg = argv[i];
+    if (arg == "-h" || arg == "--help") {
+      a.help = true;
+      continue;
+    }
+    if (arg.size() > 2 && arg.compare(0, 2, "--") == 0) {
+      std::string name = arg, value;
+      bool inline_value = false;
+      if (auto eq = arg.find('='); eq != std::string::npos) {
+        name = arg.substr(0, eq);
+        value = arg.substr(eq + 1);
+        inline_value = true;
+      }
+      if (flags.count(name)) {
+        if (inline_value) throw UsageError(name + " takes no value");
+        a.flags.insert(name);
+      } else if (valued.count(name)) {
+        if (!inline_value) {
+          if (i + 1 >= argc) throw UsageError(name + " needs a value");
+          value = argv[++i];
+        }
+        a.options.emplace(name, value);
+      } else {
+        throw UsageError("unknown option " + name);
+      }
+      continue;
+    }
+    a.positional.push_back(arg);
+  }
+  return a;
+}
+
+ModelSelection select_model(const Arguments& args) {
+  if (args.positional.empty()) throw UsageError("missing MODEL.yaml (a model file or a built-in model name)");
+  if (args.positional.size() > 1) throw UsageError("unexpected argument '" + args.positional[1] + "'");
+  std::vector<input::Override> overrides;
+  for (const auto& s : args.all("--set")) {
+    try {
+      overrides.push_back(input::parse_override(s));
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(e.what());
+    }
+  }
+  ModelSelection sel;
+  sel.options.modes = args.get_int("--modes", -1);
+  if (args.has("--modes") && sel.options.modes < 1) throw UsageError("--modes expects a mode count of at least 1");
+  if (args.has("--damping")) {
+    const double z = args.get_double("--damping", 0.0);
+    if (z < 0.0 || z >= 1.0) throw UsageError("--damping expects a damping ratio in [0, 1), got " + args.get("--damping", ""));
+    sel.options.damping = z;
+  }
+  model::LoadRequest req;
+  req.modes = sel.options.modes;
+  sel.model = model::load_model(args.positional[0], overrides, req);
+  return sel;
+}
+
+}  // namespace antservo::cli

@@ -1,0 +1,54 @@
+#pragma once
+// Command-line parsing shared by the antservo commands.
+#include <map>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "linear/lumped_axis.hpp"
+#include "model/axis_model.hpp"
+#include "model/yaml_util.hpp"
+
+namespace antservo::cli {
+
+/// Exit codes of every command.
+enum ExitCode : int {
+  kExitOk = 0,
+  kExitFailure = 1,  ///< the command ran and found a failure (validation failed, plot could not be written)
+  kExitUsage = 2,    ///< bad command line
+  kExitInput = 3,    ///< an input file is unusable (the message names file, line and key)
+};
+
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct Arguments {
+  std::vector<std::string> positional;
+  std::multimap<std::string, std::string> options;  ///< "--modes" -> "4"
+  std::set<std::string> flags;
+  bool help = false;
+
+  bool has(const std::string& opt) const { return options.count(opt) > 0; }
+  std::string get(const std::string& opt, const std::string& fallback) const;
+  std::vector<std::string> all(const std::string& opt) const;
+  int get_int(const std::string& opt, int fallback) const;
+  double get_double(const std::string& opt, double fallback) const;
+};
+
+/// Parses argv[first..]: "--opt value" or "--opt=value" for `valued`, bare `flags`,
+/// "-h"/"--help". Throws UsageError for unknown options or missing values.
+Arguments parse(int argc, char** argv, int first, const std::set<std::string>& valued,
+                const std::set<std::string>& flags = {});
+
+/// The model options every model command takes: MODEL.yaml, --modes, --damping, --set.
+struct ModelSelection {
+  model::AxisModel model;
+  linear::LumpedAxisOptions options;
+};
+ModelSelection select_model(const Arguments& args);
+extern const char* const kModelOptionsHelp;
+
+}  // namespace antservo::cli

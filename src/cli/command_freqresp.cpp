@@ -1,0 +1,157 @@
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+#include "analysis/frequency_response.hpp"
+#include "cli/arguments.hpp"
+#include "cli/commands.hpp"
+#include "linear/rate_loop_model.hpp"
+#include "model/units.hpp"
+#include "report/gnuplot.hpp"
+#include "report/json_writer.hpp"
+
+namespace antservo::cli {
+
+namespace {
+const char* const kHelp =
+    "usage: antservo freqresp MODEL.yaml [--modes N] [--damping Z] [--set KEY=VALUE]...\n"
+    "                         --loop open|closed [--output tachometer|encoder|autocollimator]\n"
+    "                         [--omega FROM:TO:COUNT] [--format csv|json] [--plot FILE.svg|FILE.png]\n\n"
+    "Frequency response y(jw)/u(jw) at COUNT log-spaced frequencies (rad/s), computed by\n"
+    "one Hessenberg reduction and an O(n^2) solve per frequency. Open loop: u = Q/V to the\n"
+    "output rate; closed rate loop: rate command to the output rate (both motor-shaft\n"
+    "rad/s, so dimensionless). CSV columns: omega_rad_s, then for each output\n"
+    "<output>_magnitude_dB (20 log10 |y/u|) and <output>_phase_deg (unwrapped).\n"
+    "Without --output all three outputs are written and overlaid in the plot.\n\n"
+    "options:\n"
+    "%s"
+    "  --loop L             open or closed (required)\n"
+    "  --output Y           one output (default: all three)\n"
+    "  --omega F:T:N        from F to T rad/s, N points (default 0.1:1000:2000)\n"
+    "  --format F           csv (default) or json, written to standard output\n"
+    "  --plot FILE          also write a Bode plot (gnuplot), .svg or .png\n";
+
+struct Range {
+  double from, to;
+  int count;
+};
+
+Range parse_range(const std::string& s) {
+  Range r{};
+  char extra = 0;
+  if (std::sscanf(s.c_str(), "%lf:%lf:%d%c", &r.from, &r.to, &r.count, &extra) != 3)
+    throw UsageError("--omega expects FROM:TO:COUNT, got '" + s + "'");
+  if (!(r.from > 0.0 && r.to > r.from && r.count >= 2 && r.count <= 10000000))
+    throw UsageError("--omega needs 0 < FROM < TO and 2 <= COUNT <= 1e7, got '" + s + "'");
+  return r;
+}
+}  // namespace
+
+int run_freqresp(int argc, char** argv) {
+  const Arguments args =
+      parse(argc, argv, 2, {"--modes", "--damping", "--set", "--loop", "--output", "--omega", "--format", "--plot"});
+  if (args.help) {
+    std::printf(kHelp, kModelOptionsHelp);
+    return kExitOk;
+  }
+  if (!args.has("--loop")) throw UsageError("--loop open|closed is required");
+  const std::string loop_s = args.get("--loop", "");
+  if (loop_s != "open" && loop_s != "closed") throw UsageError("--loop expects open or closed, got '" + loop_s + "'");
+  const linear::Loop loop = loop_s == "open" ? linear::Loop::Open : linear::Loop::Closed;
+  std::vector<linear::Output> outputs(linear::kAllOutputs.begin(), linear::kAllOutputs.end());
+  if (args.has("--output")) {
+    try {
+      outputs = {linear::parse_output(args.get("--output", ""))};
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--output: ") + e.what());
+    }
+  }
+  const Range range = parse_range(args.get("--omega", "0.1:1000:2000"));
+  const std::string format = args.get("--format", "csv");
+  if (format != "csv" && format != "json") throw UsageError("--format expects csv or json, got '" + format + "'");
+  const std::string plot = args.get("--plot", "");
+  if (!plot.empty()) {
+    try {
+      report::terminal_for(plot, 1, 1);
+    } catch (const report::PlotError& e) {
+      throw UsageError(std::string("--plot: ") + e.what());
+    }
+  }
+
+  const ModelSelection sel = select_model(args);
+  const linear::LumpedAxis axis = linear::lump(sel.model, sel.options);
+  const linear::StateSpace ss = linear::build(axis, loop);
+  Eigen::MatrixXd C(static_cast<Eigen::Index>(outputs.size()), ss.states());
+  for (std::size_t k = 0; k < outputs.size(); ++k) C.row(static_cast<Eigen::Index>(k)) = ss.h(outputs[k]);
+  const analysis::FrequencyResponse fr(ss.F, ss.G, C);
+  const std::vector<double> omega = analysis::log_space(range.from, range.to, range.count);
+
+  std::vector<report::BodeSeries> series(outputs.size());
+  std::vector<std::complex<double>> y(outputs.size());
+  for (std::size_t k = 0; k < outputs.size(); ++k) {
+    series[k].name = linear::to_string(outputs[k]);
+    series[k].omega = omega;
+    series[k].magnitude_db.reserve(omega.size());
+    series[k].phase_deg.reserve(omega.size());
+  }
+  for (double w : omega) {
+    fr.evaluate(w, y.data());
+    for (std::size_t k = 0; k < outputs.size(); ++k) {
+      const double mag = std::abs(y[k]);
+      series[k].magnitude_db.push_back(mag > 0.0 ? 20.0 * std::log10(mag) : -400.0);
+      double ph = std::arg(y[k]) * units::kRadToDeg;
+      if (!series[k].phase_deg.empty()) {  // unwrap
+        const double prev = series[k].phase_deg.back();
+        ph += 360.0 * std::round((prev - ph) / 360.0);
+      }
+      series[k].phase_deg.push_back(ph);
+    }
+  }
+
+  if (format == "csv") {
+    std::cout << "omega_rad_s";
+    for (auto o : outputs) std::cout << ',' << linear::to_string(o) << "_magnitude_dB," << linear::to_string(o) << "_phase_deg";
+    std::cout << '\n';
+    for (std::size_t i = 0; i < omega.size(); ++i) {
+      std::cout << report::JsonWriter::number(omega[i]);
+      for (const auto& s : series)
+        std::cout << ',' << report::JsonWriter::number(s.magnitude_db[i]) << ',' << report::JsonWriter::number(s.phase_deg[i]);
+      std::cout << '\n';
+    }
+  } else {
+    report::JsonWriter w(std::cout);
+    w.begin_object().field("model", sel.model.name).field("loop", loop_s).field("modes", axis.modes);
+    w.field("structural_damping", axis.damping).field("units", "omega rad/s; magnitude dB (20 log10 |y/u|); phase deg, unwrapped");
+    w.key("omega_rad_s").begin_array();
+    for (double v : omega) w.value(v);
+    w.end_array();
+    w.key("outputs").begin_object();
+    for (const auto& s : series) {
+      w.key(s.name).begin_object();
+      w.key("magnitude_dB").begin_array();
+      for (double v : s.magnitude_db) w.value(v);
+      w.end_array();
+      w.key("phase_deg").begin_array();
+      for (double v : s.phase_deg) w.value(v);
+      w.end_array();
+      w.end_object();
+    }
+    w.end_object().end_object();
+  }
+
+  if (!plot.empty()) {
+    std::ostringstream title;
+    title << sel.model.name << ", " << axis.modes << " modes, " << loop_s << " loop, damping " << axis.damping;
+    try {
+      report::write_bode_plot(plot, title.str(), series);
+    } catch (const report::PlotError& e) {
+      std::cerr << "antservo freqresp: " << e.what() << "\n";
+      return kExitFailure;
+    }
+    std::cerr << "antservo freqresp: Bode plot written to " << plot << "\n";
+  }
+  return kExitOk;
+}
+
+}  // namespace antservo::cli

@@ -1,0 +1,31 @@
+#pragma once
+// Plots rendered by gnuplot (gnuplot-nox): the data is written into the script as
+// a datablock and the script is piped to gnuplot; the terminal follows the file
+// extension (.svg or .png).
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace antservo::report {
+
+struct BodeSeries {
+  std::string name;
+  std::vector<double> omega;      ///< rad/s
+  std::vector<double> magnitude_db;
+  std::vector<double> phase_deg;  ///< unwrapped
+};
+
+class PlotError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Bode plot (amplitude in dB and phase against log frequency, like the report's
+/// Figs. 5 and 6), all series overlaid. Throws PlotError (gnuplot missing, bad
+/// extension, gnuplot failure).
+void write_bode_plot(const std::string& path, const std::string& title, const std::vector<BodeSeries>& series);
+
+/// The gnuplot "set terminal" line for a path ending .svg or .png.
+std::string terminal_for(const std::string& path, int width, int height);
+
+}  // namespace antservo::report

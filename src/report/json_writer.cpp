@@ -1,0 +1,125 @@
+#include "report/json_writer.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace antservo::report {
+
+JsonWriter::~JsonWriter() = default;
+
+std::string JsonWriter::escape(const std::string& s) {
+  std::string o = "\"";
+  for (unsigned char c : s) {
+    switch (c) {
+      case '"': o += "\\\""; break;
+      case '\\': o += "\\\\"; break;
+      case '\n': o += "\\n"; break;
+      case '\t': o += "\\t"; break;
+      case '\r': o += "\\r"; break;
+      default:
+        if (c < 0x20) {
+          char b[8];
+          std::snprintf(b, sizeof b, "\\u%04x", c);
+          o += b;
+        } else {
+          o += static_cast<char>(c);
+        }
+    }
+  }
+  return o + "\"";
+}
+
+std::string JsonWriter::number(double v) {
+  if (!std::isfinite(v)) throw std::domain_error("JSON cannot hold a non-finite number");
+  char b[32];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
+}
+
+void JsonWriter::before_value() {
+  if (after_key_) {
+    after_key_ = false;
+    return;
+  }
+  if (stack_.empty()) return;
+  Level& l = stack_.back();
+  const bool was_first = l.first;
+  if (!was_first) os_ << ',';
+  l.first = false;
+  if (l.array) {
+    if (l.has_container) os_ << '\n' << std::string(2 * stack_.size(), ' ');
+    else if (!was_first) os_ << ' ';
+  }
+}
+
+JsonWriter& JsonWriter::begin_object() {
+  if (!stack_.empty() && stack_.back().array && !after_key_) {
+    Level& l = stack_.back();
+    if (!l.first) os_ << ',';
+    l.first = false;
+    l.has_container = true;
+    os_ << '\n' << std::string(2 * stack_.size(), ' ');
+  } else {
+    before_value();
+  }
+  os_ << '{';
+  stack_.push_back({false});
+  return *this;
+}
+
+JsonWriter& JsonWriter::end_object() {
+  const bool empty = stack_.back().first;
+  stack_.pop_back();
+  if (!empty) os_ << '\n' << std::string(2 * stack_.size(), ' ');
+  os_ << '}';
+  if (stack_.empty()) os_ << '\n';
+  return *this;
+}
+
+JsonWriter& JsonWriter::begin_array() {
+  if (!stack_.empty() && stack_.back().array && !after_key_) {
+    Level& l = stack_.back();
+    if (!l.first) os_ << ',';
+    l.first = false;
+    l.has_container = true;
+    os_ << '\n' << std::string(2 * stack_.size(), ' ');
+  } else {
+    before_value();
+  }
+  os_ << '[';
+  stack_.push_back({true});
+  return *this;
+}
+
+JsonWriter& JsonWriter::end_array() {
+  const bool nested = stack_.back().has_container;
+  stack_.pop_back();
+  if (nested) os_ << '\n' << std::string(2 * stack_.size(), ' ');
+  os_ << ']';
+  if (stack_.empty()) os_ << '\n';
+  return *this;
+}
+
+JsonWriter& JsonWriter::key(const std::string& k) {
+  Level& l = stack_.back();
+  if (!l.first) os_ << ',';
+  l.first = false;
+  os_ << '\n' << std::string(2 * stack_.size(), ' ') << escape(k) << ": ";
+  after_key_ = true;
+  return *this;
+}
+
+JsonWriter& JsonWriter::value(double v) {
+  const std::string s = number(v);
+  before_value();
+  os_ << s;
+  return *this;
+}
+JsonWriter& JsonWriter::value(int v) { before_value(); os_ << v; return *this; }
+JsonWriter& JsonWriter::value(long v) { before_value(); os_ << v; return *this; }
+JsonWriter& JsonWriter::value(bool v) { before_value(); os_ << (v ? "true" : "false"); return *this; }
+JsonWriter& JsonWriter::value(const std::string& v) { before_value(); os_ << escape(v); return *this; }
+JsonWriter& JsonWriter::null() { before_value(); os_ << "null"; return *this; }
+
+}  // namespace antservo::report

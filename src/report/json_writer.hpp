@@ -1,0 +1,47 @@
+#pragma once
+// A small streaming JSON writer (objects, arrays, strings, finite numbers).
+// Arrays of scalars are written on one line; non-finite numbers are refused.
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace antservo::report {
+
+class JsonWriter {
+ public:
+  explicit JsonWriter(std::ostream& os) : os_(os) {}
+  ~JsonWriter();
+  JsonWriter& begin_object();
+  JsonWriter& end_object();
+  JsonWriter& begin_array();
+  JsonWriter& end_array();
+  JsonWriter& key(const std::string& k);
+  JsonWriter& value(double v);
+  JsonWriter& value(int v);
+  JsonWriter& value(long v);
+  JsonWriter& value(bool v);
+  JsonWriter& value(const std::string& v);
+  JsonWriter& value(const char* v) { return value(std::string(v)); }
+  JsonWriter& null();
+  template <typename K, typename V>
+  JsonWriter& field(const K& k, const V& v) {
+    key(k);
+    return value(v);
+  }
+
+  static std::string escape(const std::string& s);
+  static std::string number(double v);
+
+ private:
+  void before_value();
+  struct Level {
+    bool array;
+    bool first = true;
+    bool has_container = false;
+  };
+  std::ostream& os_;
+  std::vector<Level> stack_;
+  bool after_key_ = false;
+};
+
+}  // namespace antservo::report
