@@ -1,1 +1,2 @@
-
+add_executable(bench_frequency_response bench_frequency_response.cpp)
+target_link_libraries(bench_frequency_response PRIVATE antservo_linear benchmark::benchmark)

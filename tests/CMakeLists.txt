@@ -1,1 +1,17 @@
+include(GoogleTest)
 
+add_executable(antservo_tests
+  test_main.cpp
+  model/test_model_loader.cpp
+  linear/test_rate_loop_model.cpp
+  analysis/test_poles_zeros.cpp
+  analysis/test_frequency_response.cpp
+  report/test_json_writer.cpp
+  cli/test_cli.cpp
+)
+target_link_libraries(antservo_tests PRIVATE antservo_linear GTest::gtest)
+target_compile_definitions(antservo_tests PRIVATE
+  ANTSERVO_EXE="$<TARGET_FILE:antservo>"
+  ANTSERVO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(antservo_tests antservo)
+gtest_discover_tests(antservo_tests DISCOVERY_TIMEOUT 60)

@@ -1,101 +1,224 @@
 #include "analysis/frequency_response.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace antservo::analysis {
 
 using cd = std::complex<double>;
 
+namespace {
+// Diagonal similarity scaling D^-1 F D by powers of two so that each row and
+// column pair has comparable norms (Parlett & Reinsch 1969; LAPACK dgebal, scaling
+// step only). It changes no eigenvalue or transfer function, and keeps the
+// orthogonal Hessenberg reduction from mixing states of very different size
+// (K_G/J_A1 ~ 1e4 beside unit couplings), which otherwise costs small outputs
+// several digits.
+Eigen::VectorXd balance(Eigen::MatrixXd& F) {
+  const Eigen::Index n = F.rows();
+  Eigen::VectorXd d = Eigen::VectorXd::Ones(n);
+  bool converged = false;
+  for (int sweep = 0; sweep < 100 && !converged; ++sweep) {
+    converged = true;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      double c = 0.0, r = 0.0;
+      for (Eigen::Index j = 0; j < n; ++j)
+        if (j != i) {
+          c += std::abs(F(j, i));
+          r += std::abs(F(i, j));
+        }
+      if (c == 0.0 || r == 0.0) continue;
+      double f = 1.0;
+      const double s = c + r;
+      while (c < r / 2.0) { c *= 2.0; r /= 2.0; f *= 2.0; }
+      while (c >= r * 2.0) { c /= 2.0; r *= 2.0; f /= 2.0; }
+      if ((c + r) < 0.95 * s) {
+        converged = false;
+        d(i) *= f;
+        F.col(i) *= f;
+        F.row(i) /= f;
+      }
+    }
+  }
+  return d;
+}
+}  // namespace
+
 FrequencyResponse::FrequencyResponse(const Eigen::MatrixXd& F, const Eigen::VectorXd& g,
                                      const Eigen::MatrixXd& outputs)
     : n_(F.rows()), m_(outputs.rows()) {
   if (F.cols() != n_ || g.size() != n_ || outputs.cols() != n_)
     throw std::invalid_argument("FrequencyResponse: F, g and output rows disagree in size");
-  Eigen::MatrixXd T = F, Q = Eigen::MatrixXd::Identity(n_, n_);
-  if (n_ > 2) {
-    Eigen::HessenbergDecomposition<Eigen::MatrixXd> hd(F);
-    T = hd.matrixH();
-    Q = hd.matrixQ();
+  using MatrixXld = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
+  using VectorXld = Eigen::Matrix<long double, Eigen::Dynamic, 1>;
+  Eigen::MatrixXd Fb = F;
+  const Eigen::VectorXd d = balance(Fb);  // Fb = D^-1 F D
+  const VectorXld gb = g.cwiseQuotient(d).cast<long double>();
+  // Controller-Hessenberg form, computed once in extended precision: a reflector
+  // P0 takes D^-1 g to beta e1, then the Hessenberg reduction of P0 Fb P0 (which
+  // leaves e1 fixed) gives T = Q^T D^-1 F D Q with Q^T D^-1 g = beta e1.
+  MatrixXld Q = MatrixXld::Identity(n_, n_);
+  long double beta = gb.norm();
+  if (n_ > 0 && beta > 0) {
+    VectorXld v = gb;
+    const long double rho = v(0) >= 0 ? -beta : beta;
+    v(0) -= rho;
+    const long double vv = v.squaredNorm();
+    if (vv > 0) Q -= (2.0L / vv) * v * v.transpose();
+    beta = rho;  // P0 gb = rho e1
   }
+  MatrixXld A = Q.transpose() * Fb.cast<long double>() * Q;
+  MatrixXld T = A;
+  if (n_ > 2) {
+    Eigen::HessenbergDecomposition<MatrixXld> hd(A);
+    T = hd.matrixH();
+    Q = Q * MatrixXld(hd.matrixQ());
+  }
+  beta_ = static_cast<double>(beta);
+  // States past the first negligible subdiagonal are not reachable from the
+  // input: the response is that of the leading block.
+  const long double scale = T.norm();
+  reach_ = n_;
+  for (Eigen::Index i = 1; i < n_; ++i)
+    if (std::abs(T(i, i - 1)) <= 64.0L * std::numeric_limits<double>::epsilon() * scale) {
+      reach_ = i;
+      break;
+    }
   T_.assign(static_cast<std::size_t>(n_ * n_), 0.0);
   for (Eigen::Index i = 0; i < n_; ++i)
-    for (Eigen::Index j = std::max<Eigen::Index>(0, i - 1); j < n_; ++j) T_[i * n_ + j] = T(i, j);
-  const Eigen::VectorXd b = Q.transpose() * g;
-  b_.assign(b.data(), b.data() + n_);
-  const Eigen::MatrixXd C = outputs * Q;
+    for (Eigen::Index j = std::max<Eigen::Index>(0, i - 1); j < n_; ++j) T_[i * n_ + j] = static_cast<double>(T(i, j));
+  inv_sub_.assign(static_cast<std::size_t>(n_), 0.0);
+  for (Eigen::Index i = 1; i < reach_; ++i) inv_sub_[i] = static_cast<double>(1.0L / T(i, i - 1));
+  const MatrixXld Cq = (outputs.cast<long double>() * d.cast<long double>().asDiagonal()) * Q;
   C_.resize(static_cast<std::size_t>(m_ * n_));
   for (Eigen::Index k = 0; k < m_; ++k)
-    for (Eigen::Index j = 0; j < n_; ++j) C_[k * n_ + j] = C(k, j);
-  work_.resize(static_cast<std::size_t>(n_ * n_ + 2 * n_));
+    for (Eigen::Index j = 0; j < n_; ++j) C_[k * n_ + j] = static_cast<double>(Cq(k, j));
+  work_.resize(static_cast<std::size_t>(2 * n_ * kLanes));
 }
 
 void FrequencyResponse::evaluate(double omega, cd* y) const { evaluate(cd(0.0, omega), y); }
 
-cd FrequencyResponse::evaluate(double omega, Eigen::Index output) const {
+cd FrequencyResponse::at(double omega, Eigen::Index output) const {
   std::vector<cd> y(static_cast<std::size_t>(m_));
   evaluate(omega, y.data());
   return y[static_cast<std::size_t>(output)];
 }
 
+constexpr int kLanes = FrequencyResponse::kLanes;
+
+void solve_hessenberg_block(Eigen::Index n, Eigen::Index reach, Eigen::Index m, const double* T, const double* inv_sub,
+                            double beta, const double* C, const double* sr, const double* si, double* work, cd* y,
+                            int count);
+
 void FrequencyResponse::evaluate(cd s, cd* y) const {
-  const Eigen::Index n = n_;
-  if (n == 0) {
-    for (Eigen::Index k = 0; k < m_; ++k) y[k] = 0.0;
+  const double sr = s.real(), si = s.imag();
+  evaluate_points(&sr, &si, 1, y);
+}
+
+void FrequencyResponse::evaluate_many(const double* omega, std::size_t count, cd* y) const {
+  const std::vector<double> zero(count, 0.0);
+  evaluate_points(zero.data(), omega, count, y);
+}
+
+void FrequencyResponse::evaluate_points(const double* sr, const double* si, std::size_t count, cd* y) const {
+  if (n_ == 0 || beta_ == 0.0) {
+    for (std::size_t i = 0; i < count * static_cast<std::size_t>(m_); ++i) y[i] = 0.0;
     return;
   }
-  // U holds the rows of the triangular factor, row i in U[i*n + i .. i*n + n-1].
-  cd* U = work_.data();
-  cd* z = U + n * n;    // right-hand side, then solution
-  cd* cur = z + n;      // the row being carried down (columns k..n-1 live in cur[k..])
-  // Row 0 of (sI - T) is the first carried row.
-  for (Eigen::Index j = 0; j < n; ++j) cur[j] = -T_[j];
-  cur[0] += s;
-  cd rhs_cur = b_[0];
-  for (Eigen::Index k = 0; k + 1 < n; ++k) {
-    // Next original row k+1 of (sI - T): nonzeros in columns k..n-1.
-    const double* t = &T_[(k + 1) * n];
-    const double sub = -t[k];  // entry (k+1, k)
-    cd* u = U + k * n;
-    const double rhs_next = b_[k + 1];
-    if (std::abs(cur[k]) >= std::abs(sub)) {
-      // Pivot is the carried row: it becomes U row k; the new carried row is
-      // row k+1 minus l times it.
-      const cd l = sub / cur[k];
-      for (Eigen::Index j = k; j < n; ++j) u[j] = cur[j];
-      for (Eigen::Index j = k + 1; j < n; ++j) cur[j] = -t[j] - l * u[j];
-      cur[k + 1] += s;
-      z[k] = rhs_cur;
-      rhs_cur = rhs_next - l * rhs_cur;
-    } else {
-      // Pivot is row k+1 (real except its diagonal): swap roles.
-      const cd l = cur[k] / sub;
-      u[k] = sub;
-      for (Eigen::Index j = k + 1; j < n; ++j) u[j] = -t[j];
-      u[k + 1] += s;
-      for (Eigen::Index j = k + 1; j < n; ++j) cur[j] -= l * u[j];
-      z[k] = rhs_next;
-      rhs_cur = rhs_cur - l * rhs_next;
+  double lr[kLanes], li[kLanes];
+  for (std::size_t first = 0; first < count; first += kLanes) {
+    const int used = static_cast<int>(std::min<std::size_t>(kLanes, count - first));
+    for (int l = 0; l < kLanes; ++l) {  // unused lanes repeat the last point
+      const std::size_t i = first + static_cast<std::size_t>(std::min(l, used - 1));
+      lr[l] = sr[i];
+      li[l] = si[i];
     }
+    solve_hessenberg_block(n_, reach_, m_, T_.data(), inv_sub_.data(), beta_, C_.data(), lr, li, work_.data(),
+                           y + first * static_cast<std::size_t>(m_), used);
   }
-  {
-    cd* u = U + (n - 1) * n;
-    u[n - 1] = cur[n - 1];
-    z[n - 1] = rhs_cur;
+}
+
+// Solves (s I - T) z = beta e1 for kLanes points at once, T upper Hessenberg with
+// nonzero subdiagonal (controller-Hessenberg form), by the recurrence of Hyman's
+// method: rows 2..r of (sI - T) z = 0 give z_(i-1) from z_i..z_r, starting from
+// z_r = 1; row 1 then fixes the scale, z = z beta / ((sI - T) z)_1. That is
+// n^2/2 real-by-complex products per point and one complex division, with no
+// pivoting (the divisors are the fixed real subdiagonal entries). The points are
+// interleaved so the loops vectorize and the row-to-row dependency is hidden.
+// Plain arrays only, so the x86-64-v3 (AVX2, FMA) clone, picked at load time
+// where the processor has it, compiles no Eigen code twice.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("arch=x86-64-v3", "default")))
+#endif
+void solve_hessenberg_block(Eigen::Index n, Eigen::Index r, Eigen::Index m, const double* T, const double* inv_sub,
+                            double beta, const double* C, const double* sr, const double* si, double* work, cd* y,
+                            int count) {
+  constexpr int L = kLanes;
+  double* __restrict zr = work;  // z_j of lane l at [j L + l]
+  double* __restrict zi = work + n * L;
+  for (int l = 0; l < L; ++l) {
+    zr[(r - 1) * L + l] = 1.0;
+    zi[(r - 1) * L + l] = 0.0;
   }
-  // Back substitution.
-  for (Eigen::Index i = n - 1; i >= 0; --i) {
-    const cd* u = U + i * n;
-    cd acc = z[i];
-    for (Eigen::Index j = i + 1; j < n; ++j) acc -= u[j] * z[j];
-    z[i] = acc / u[i];
+  for (Eigen::Index i = r - 1; i >= 1; --i) {
+    // row i: -t(i,i-1) z_(i-1) + (s - t(i,i)) z_i - sum_(j>i) t(i,j) z_j = 0
+    const double* t = T + i * n;
+    double ar[L], ai[L];
+    for (int l = 0; l < L; ++l) {
+      const double xr = zr[i * L + l], xi = zi[i * L + l];
+      ar[l] = (sr[l] - t[i]) * xr - si[l] * xi;
+      ai[l] = (sr[l] - t[i]) * xi + si[l] * xr;
+    }
+    for (Eigen::Index j = i + 1; j < r; ++j) {
+      const double tj = t[j];
+      for (int l = 0; l < L; ++l) {
+        ar[l] -= tj * zr[j * L + l];
+        ai[l] -= tj * zi[j * L + l];
+      }
+    }
+    for (int l = 0; l < L; ++l) {
+      zr[(i - 1) * L + l] = ar[l] * inv_sub[i];
+      zi[(i - 1) * L + l] = ai[l] * inv_sub[i];
+    }
+    // The recurrence grows like prod |s - t_ii| / |t_(i,i-1)|; rescale a lane
+    // before it could overflow (the scale cancels in z beta / alpha).
+    for (int l = 0; l < L; ++l)
+      if (std::abs(zr[(i - 1) * L + l]) + std::abs(zi[(i - 1) * L + l]) > 1e150)
+        for (Eigen::Index j = i - 1; j < r; ++j) {
+          zr[j * L + l] *= 1e-150;
+          zi[j * L + l] *= 1e-150;
+        }
   }
-  for (Eigen::Index k = 0; k < m_; ++k) {
-    const double* c = &C_[k * n];
-    cd acc = 0.0;
-    for (Eigen::Index j = 0; j < n; ++j) acc += c[j] * z[j];
-    y[k] = acc;
+  // Row 1: alpha = ((sI - T) z)_1; the solution is z beta / alpha.
+  double alr[L], ali[L];
+  for (int l = 0; l < L; ++l) {
+    alr[l] = (sr[l] - T[0]) * zr[l] - si[l] * zi[l];
+    ali[l] = (sr[l] - T[0]) * zi[l] + si[l] * zr[l];
+  }
+  for (Eigen::Index j = 1; j < r; ++j)
+    for (int l = 0; l < L; ++l) {
+      alr[l] -= T[j] * zr[j * L + l];
+      ali[l] -= T[j] * zi[j * L + l];
+    }
+  double fr[L], fi[L];  // beta / alpha
+  for (int l = 0; l < L; ++l) {
+    const double inv = beta / (alr[l] * alr[l] + ali[l] * ali[l]);
+    fr[l] = alr[l] * inv;
+    fi[l] = -ali[l] * inv;
+  }
+  for (Eigen::Index k = 0; k < m; ++k) {
+    const double* c = C + k * n;
+    double ar[L] = {}, ai[L] = {};
+    for (Eigen::Index j = 0; j < r; ++j)
+      for (int l = 0; l < L; ++l) {
+        ar[l] += c[j] * zr[j * L + l];
+        ai[l] += c[j] * zi[j * L + l];
+      }
+    for (int l = 0; l < count; ++l)
+      y[static_cast<Eigen::Index>(l) * m + k] = cd(ar[l] * fr[l] - ai[l] * fi[l], ar[l] * fi[l] + ai[l] * fr[l]);
   }
 }
 

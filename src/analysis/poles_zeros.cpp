@@ -65,20 +65,21 @@ ZeroResult transmission_zeros(const Eigen::MatrixXd& F, const Eigen::VectorXd& g
   Eigen::RowVectorXd c = h;
   double d = 0.0;
   ZeroResult out;
+  double rotated_b_norm = g.norm();  // |b| of the last deflation step
+  const double n_eps = 100.0 * kEps * static_cast<double>(n0 + 1);
   while (true) {
     const Eigen::Index n = A.rows();
     const double nb = b.norm(), nc = c.norm();
-    // Numerical rank decision on the feedthrough: what roundoff in the rotations
-    // so far could have produced (errors in c ~ eps|c|, in the direction of b
-    // ~ eps |F| / |b|).
-    const double tol = 100.0 * kEps * static_cast<double>(n0 + 1) * (nc + std::abs(d)) *
-                       (1.0 + normF / std::max(nb, std::numeric_limits<double>::min()));
+    // Numerical rank decision on the feedthrough d = c_prev . b_prev/|b_prev|:
+    // what roundoff in the rotations so far could have produced (error in c
+    // ~ eps |[c d]|, in the direction of b ~ eps |F| / |b|).
+    const double tol = n_eps * std::hypot(nc, d) * (1.0 + normF / std::max(rotated_b_norm, std::numeric_limits<double>::min()));
     if (std::abs(d) > tol) break;
     // b is g at the first step and a column of the rotated F afterwards.
     const double b_scale = out.relative_degree == 0 ? g.norm() : normF;
-    const double n_eps = 100.0 * kEps * static_cast<double>(n0 + 1);
     if (n == 0 || nb <= n_eps * b_scale || nc <= n_eps * h.norm())
       throw std::domain_error("the transfer function is identically zero (output not reachable from the input)");
+    rotated_b_norm = nb;
     // Deflate one infinite zero: rotate b onto the last state; that state's equation
     // only fixes the input, so drop it and the input column. The last state becomes
     // the new input, entering through column n of the rotated F.

@@ -12,12 +12,12 @@ double RootMatch::worst_relative_error() const {
   return w;
 }
 
-RootMatch match_roots(const Roots& reference, const Roots& computed) {
+RootMatch match_roots(const Roots& reference, const Roots& computed, double floor) {
   struct Cand { double dist; std::size_t r, c; };
   std::vector<Cand> cands;
   for (std::size_t r = 0; r < reference.size(); ++r)
     for (std::size_t c = 0; c < computed.size(); ++c)
-      cands.push_back({std::abs(reference[r] - computed[c]) / std::max(std::abs(reference[r]), 1e-300), r, c});
+      cands.push_back({std::abs(reference[r] - computed[c]) / std::max({std::abs(reference[r]), floor, 1e-300}), r, c});
   std::sort(cands.begin(), cands.end(), [](const Cand& a, const Cand& b) { return a.dist < b.dist; });
   std::vector<int> ref_to(reference.size(), -1);
   std::vector<bool> used(computed.size(), false);
@@ -33,7 +33,7 @@ RootMatch match_roots(const Roots& reference, const Roots& computed) {
       continue;
     }
     const Complex c = computed[static_cast<std::size_t>(ref_to[r])];
-    const double den = std::abs(reference[r]);
+    const double den = std::max(std::abs(reference[r]), floor);
     m.pairs.push_back({reference[r], c, den > 0.0 ? std::abs(c - reference[r]) / den : std::abs(c)});
   }
   for (std::size_t c = 0; c < computed.size(); ++c)

@@ -9,7 +9,7 @@ namespace antservo::analysis {
 struct RootPair {
   Complex reference;
   Complex computed;
-  double relative_error;  ///< |computed - reference| / |reference| (absolute when reference = 0)
+  double relative_error;  ///< |computed - reference| / max(|reference|, floor)
 };
 
 struct RootMatch {
@@ -21,6 +21,7 @@ struct RootMatch {
 
 /// Pairs each reference root with a distinct computed root, closest pairs first
 /// (greedy on the global distance matrix; exact for well-separated roots).
-RootMatch match_roots(const Roots& reference, const Roots& computed);
+/// `floor` (rad/s) keeps the measure finite for roots at or near s = 0.
+RootMatch match_roots(const Roots& reference, const Roots& computed, double floor = 0.0);
 
 }  // namespace antservo::analysis

@@ -88,15 +88,16 @@ int run_freqresp(int argc, char** argv) {
   const std::vector<double> omega = analysis::log_space(range.from, range.to, range.count);
 
   std::vector<report::BodeSeries> series(outputs.size());
-  std::vector<std::complex<double>> y(outputs.size());
+  std::vector<std::complex<double>> response(omega.size() * outputs.size());
+  fr.evaluate_many(omega.data(), omega.size(), response.data());
   for (std::size_t k = 0; k < outputs.size(); ++k) {
     series[k].name = linear::to_string(outputs[k]);
     series[k].omega = omega;
     series[k].magnitude_db.reserve(omega.size());
     series[k].phase_deg.reserve(omega.size());
   }
-  for (double w : omega) {
-    fr.evaluate(w, y.data());
+  for (std::size_t i = 0; i < omega.size(); ++i) {
+    const std::complex<double>* y = &response[i * outputs.size()];
     for (std::size_t k = 0; k < outputs.size(); ++k) {
       const double mag = std::abs(y[k]);
       series[k].magnitude_db.push_back(mag > 0.0 ? 20.0 * std::log10(mag) : -400.0);

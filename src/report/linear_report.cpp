@@ -35,6 +35,12 @@ std::string inertia(double kgm2) {
   return fmt("%.4f", kgm2 / units::kFtLbS2ToKgM2) + " (" + fmt("%.4f", kgm2) + ")";
 }
 
+// A component below 1e-11 of the root's size is roundoff, far below the 5 printed
+// digits: shown as 0, as the report does (JSON and CSV keep the computed value).
+double shown(double component, const Complex& z) {
+  return std::abs(component) <= 1e-11 * std::abs(z) ? 0.0 : component;
+}
+
 // The report lists roots from the highest frequency down.
 Roots report_order(Roots r) {
   analysis::sort_roots(r);
@@ -94,13 +100,13 @@ void write_linear_table(std::ostream& os, const analysis::LinearAnalysis& a) {
     for (const auto& c : cols) rows = std::max(rows, c.size());
     for (std::size_t i = 0; i < rows; ++i) {
       for (const auto& c : cols) {
-        if (i < c.size()) os << fmt(" %12.4E", c[i].real()) << fmt(" %12.4E ", c[i].imag());
+        if (i < c.size()) os << fmt(" %12.4E", shown(c[i].real(), c[i])) << fmt(" %12.4E ", shown(c[i].imag(), c[i]));
         else os << std::string(27, ' ');
       }
       os << "\n";
     }
     os << std::string(27, ' ');
-    for (Output o : linear::kAllOutputs) os << fmt("  GAIN %-13.6E", loop.tf(o).gain) << fmt("r=%d  ", loop.tf(o).relative_degree);
+    for (Output o : linear::kAllOutputs) os << fmt("  GAIN %-13.6E", loop.tf(o).gain) << "r=" << loop.tf(o).relative_degree << "  ";
     os << "\n";
     bool all_cancel = true;
     for (Output o : linear::kAllOutputs) all_cancel = all_cancel && loop.tf(o).origin_cancelled;
@@ -114,6 +120,7 @@ void write_linear_table(std::ostream& os, const analysis::LinearAnalysis& a) {
         if (!loop.tf(o).origin_cancelled)
           os << "Note: " << linear::to_string(o) << " has no cancelling pole/zero pair at s = 0.\n";
     }
+    os << "Components below 1e-11 of a root's modulus are printed as 0 (roundoff; JSON/CSV keep them).\n";
     os << "Transfer function y/u = GAIN * prod(s - zero) / prod(s - pole), rad/s; rates at the motor shaft.\n\n";
   }
 }

@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# Builds antservo (Release) and runs the whole test suite with ctest.
+# Usage: ./scripts/test.sh        (installs missing Debian packages first)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+./scripts/install-deps.sh
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+cmake --build build -j"$(nproc)"
+ctest --test-dir build --output-on-failure -j"$(nproc)"

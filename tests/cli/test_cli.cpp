@@ -1,0 +1,190 @@
+// The command line end to end: exit codes, messages, JSON fields, CSV header, plots.
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+#include <sys/wait.h>
+
+namespace {
+
+struct CliRun {
+  int code;
+  std::string out;  // stdout and stderr, stderr after "\n--stderr--\n"
+  std::string stdout_text;
+};
+
+std::string tmp_dir() {
+  static std::string dir = [] {
+    char tmpl[] = "/tmp/antservo-cli-XXXXXX";
+    return std::string(mkdtemp(tmpl));
+  }();
+  return dir;
+}
+
+CliRun run(const std::string& args) {
+  const std::string err = tmp_dir() + "/stderr.txt";
+  const std::string cmd = std::string(ANTSERVO_EXE) + " " + args + " 2>" + err;
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  const int status = pclose(p);
+  std::ifstream e(err);
+  std::string errtext((std::istreambuf_iterator<char>(e)), {});
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out + "\n--stderr--\n" + errtext, out};
+}
+
+std::string write_file(const std::string& name, const std::string& text) {
+  const std::string path = tmp_dir() + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+}  // namespace
+
+TEST(Cli, HelpForEveryCommand) {
+  for (const char* c : {"--help", "linear --help", "freqresp --help", "diagram --help", "validate --help"}) {
+    const CliRun r = run(c);
+    EXPECT_EQ(r.code, 0) << c;
+    EXPECT_TRUE(contains(r.out, "usage")) << c;
+  }
+}
+
+TEST(Cli, UsageErrorsExitTwo) {
+  EXPECT_EQ(run("").code, 2);
+  EXPECT_EQ(run("frobnicate").code, 2);
+  EXPECT_EQ(run("linear").code, 2);
+  EXPECT_EQ(run("linear dsn70m-azimuth --loop sideways").code, 2);
+  EXPECT_EQ(run("linear dsn70m-azimuth --format xml").code, 2);
+  EXPECT_EQ(run("linear dsn70m-azimuth --bogus").code, 2);
+  EXPECT_EQ(run("linear dsn70m-azimuth --damping 2").code, 2);
+  EXPECT_EQ(run("linear dsn70m-azimuth --modes zero").code, 2);
+  EXPECT_EQ(run("linear dsn70m-azimuth --set novalue").code, 2);
+  EXPECT_EQ(run("freqresp dsn70m-azimuth").code, 2);  // --loop required
+  EXPECT_EQ(run("freqresp dsn70m-azimuth --loop open --omega 10:1:5").code, 2);
+  EXPECT_EQ(run("freqresp dsn70m-azimuth --loop open --plot out.gif").code, 2);
+  const CliRun r = run("linear dsn70m-azimuth --loop sideways");
+  EXPECT_TRUE(contains(r.out, "--loop expects open, closed or both")) << r.out;
+}
+
+TEST(Cli, InputErrorsExitThreeWithFileLineKey) {
+  const CliRun missing = run("linear /nonexistent.yaml");
+  EXPECT_EQ(missing.code, 3);
+  EXPECT_TRUE(contains(missing.out, "/nonexistent.yaml")) << missing.out;
+  const std::string bad = write_file("bad.yaml", "name: x\naxis: azimuth\nJ_Q: 1\n");
+  const CliRun r = run("linear " + bad);
+  EXPECT_EQ(r.code, 3);
+  EXPECT_TRUE(contains(r.out, bad + ":3: key 'J_Q': unknown key")) << r.out;
+  const CliRun modes = run("linear dsn64m-elevation --modes 4");
+  EXPECT_EQ(modes.code, 3);
+  EXPECT_TRUE(contains(modes.out, "models/dsn64m-elevation.yaml (built-in)")) << modes.out;
+  EXPECT_TRUE(contains(modes.out, "key 'mode_frequencies'")) << modes.out;
+  const CliRun set = run("linear dsn64m-elevation --set J_B=-1");
+  EXPECT_EQ(set.code, 3);
+  EXPECT_TRUE(contains(set.out, "--set J_B=-1")) << set.out;
+}
+
+TEST(Cli, LinearJsonHasTheDocumentedFields) {
+  for (const char* name : {"dsn64m-azimuth", "dsn64m-elevation", "dsn70m-azimuth", "dsn70m-elevation"}) {
+    const CliRun r = run(std::string("linear ") + name + " --format json");
+    ASSERT_EQ(r.code, 0) << r.out;
+    const YAML::Node j = YAML::Load(r.stdout_text);
+    EXPECT_EQ(j["model"].as<std::string>(), name);
+    EXPECT_TRUE(j["axis"].IsScalar());
+    const int modes = j["modes"].as<int>();
+    for (const char* loop : {"open", "closed"}) {
+      const YAML::Node l = j["loops"][loop];
+      ASSERT_TRUE(l.IsMap()) << loop;
+      const int n = l["states"].as<int>();
+      const bool el = j["axis"].as<std::string>() == "elevation";
+      EXPECT_EQ(n, 2 * modes + (el ? 9 : 5) + (std::string(loop) == "closed" ? 2 : 0));
+      EXPECT_EQ(static_cast<int>(l["F"].size()), n);
+      EXPECT_EQ(static_cast<int>(l["F"][0].size()), n);
+      EXPECT_EQ(static_cast<int>(l["G"].size()), n);
+      EXPECT_EQ(static_cast<int>(l["poles"].size()), n);
+      EXPECT_EQ(l["poles"][0].size(), 2u);
+      for (const char* out : {"tachometer", "encoder", "autocollimator"}) {
+        EXPECT_EQ(static_cast<int>(l["H"][out].size()), n);
+        const YAML::Node o = l["outputs"][out];
+        ASSERT_TRUE(o["zeros"].IsSequence()) << out;
+        EXPECT_EQ(static_cast<int>(o["zeros"].size()), n - o["relative_degree"].as<int>());
+        EXPECT_TRUE(o["gain"].IsScalar());
+        EXPECT_TRUE(o["origin_cancellation"]["pole"].IsSequence());
+      }
+    }
+  }
+}
+
+TEST(Cli, LinearTableCsvOctave) {
+  const CliRun t = run("linear dsn70m-azimuth --modes 4 --loop closed");
+  ASSERT_EQ(t.code, 0);
+  EXPECT_TRUE(contains(t.out, "RESIDUAL J_B 0.1837")) << t.out;  // Table 6b header
+  EXPECT_TRUE(contains(t.out, "-1.5156E+00")) << t.out;
+  const CliRun c = run("linear dsn70m-azimuth --format csv --loop open");
+  ASSERT_EQ(c.code, 0);
+  EXPECT_EQ(c.stdout_text.rfind("loop,output,kind,index,real,imag\n", 0), 0u);
+  const CliRun o = run("linear dsn70m-elevation --format octave");
+  ASSERT_EQ(o.code, 0);
+  EXPECT_TRUE(contains(o.stdout_text, "closed_loop.F = ["));
+  EXPECT_TRUE(contains(o.stdout_text, "open_loop.zeros.tachometer = ["));
+}
+
+TEST(Cli, SetChangesTheModel) {
+  const CliRun a = run("linear dsn70m-azimuth --loop open --format json");
+  const CliRun b = run("linear dsn70m-azimuth --loop open --format json --set mode_frequencies=[7.9,8.3,9.9,13.7,16.9]");
+  ASSERT_EQ(b.code, 0) << b.out;
+  EXPECT_NE(YAML::Load(a.stdout_text)["loops"]["open"]["F"][5][0].as<double>(),
+            YAML::Load(b.stdout_text)["loops"]["open"]["F"][5][0].as<double>());
+  EXPECT_DOUBLE_EQ(YAML::Load(b.stdout_text)["loops"]["open"]["F"][5][0].as<double>(), 7.9 * 7.9);
+}
+
+TEST(Cli, FreqrespCsvJsonAndPlot) {
+  const CliRun r = run("freqresp dsn70m-elevation --loop closed --output encoder --omega 0.1:100:50");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(r.stdout_text.rfind("omega_rad_s,encoder_magnitude_dB,encoder_phase_deg\n", 0), 0u) << r.out;
+  int lines = 0;
+  for (char ch : r.stdout_text) lines += ch == '\n';
+  EXPECT_EQ(lines, 51);
+  // Closed rate loop at 0.01 rad/s: the loop gain is large (>30 dB), so the tachometer
+  // follows 1/B(0) = 81/7.1 of the command, the DC gain of the feedback lead/lag inverted.
+  const CliRun j = run("freqresp dsn70m-elevation --loop closed --omega 0.01:1000:20 --format json");
+  ASSERT_EQ(j.code, 0);
+  const YAML::Node n = YAML::Load(j.stdout_text);
+  EXPECT_EQ(n["omega_rad_s"].size(), 20u);
+  EXPECT_NEAR(n["outputs"]["tachometer"]["magnitude_dB"][0].as<double>(), 20.0 * std::log10(81.0 / 7.1), 0.5);
+  const std::string svg = tmp_dir() + "/bode.svg";
+  const CliRun p = run("freqresp dsn70m-elevation --loop closed --omega 0.1:100:200 --plot " + svg);
+  ASSERT_EQ(p.code, 0) << p.out;
+  std::ifstream f(svg);
+  const std::string text((std::istreambuf_iterator<char>(f)), {});
+  EXPECT_TRUE(contains(text, "<svg")) << "no SVG written";
+}
+
+TEST(Cli, DiagramIsDotFromTheMatrices) {
+  const CliRun r = run("diagram dsn70m-azimuth --modes 1 --loop open");
+  ASSERT_EQ(r.code, 0);
+  EXPECT_EQ(r.stdout_text.rfind("digraph antservo {", 0), 0u);
+  EXPECT_TRUE(contains(r.stdout_text, "x4 -> x3 [label=\"1\"]"));  // x3' = x4
+  EXPECT_TRUE(contains(r.stdout_text, "u -> x4 [label=\"60.84\"]"));  // omega_m^2 = 7.8^2
+}
+
+TEST(Cli, ValidatePassesAndFailsOnBadData) {
+  const CliRun ok = run("validate --quiet");
+  EXPECT_EQ(ok.code, 0) << ok.out;
+  EXPECT_TRUE(contains(ok.out, "10 sets: 10 passed, 0 failed")) << ok.out;
+  // A perturbed paper value must fail.
+  std::ifstream in(std::string(ANTSERVO_SOURCE_DIR) + "/validation/table6.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  const auto pos = text.find("[-3.1927, 44.833]");
+  ASSERT_NE(pos, std::string::npos);
+  text.replace(pos, 17, "[-3.1927, 44.933]");
+  const CliRun bad = run("validate --quiet --data " + write_file("t6.yaml", text));
+  EXPECT_EQ(bad.code, 1) << bad.out;
+  EXPECT_TRUE(contains(bad.out, "FAIL dsn64m-azimuth")) << bad.out;
+}
