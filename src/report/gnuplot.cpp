@@ -37,6 +37,8 @@ void write_bode_plot(const std::string& path, const std::string& title, const st
   s << "set multiplot layout 2,1 title " << quote(title) << "\n"
     << "set logscale x\nset grid xtics mxtics ytics\nset key top right\nset format x '10^{%T}'\n"
     << "set ylabel 'amplitude, dB'\nset lmargin 12\nunset xlabel\n";
+  if (!series.empty() && series.front().omega.size() >= 2)
+    s << "set xrange [" << series.front().omega.front() << ":" << series.front().omega.back() << "]\n";
   auto plot = [&](int column) {
     s << "plot ";
     for (std::size_t k = 0; k < series.size(); ++k)

@@ -106,7 +106,8 @@ void write_linear_table(std::ostream& os, const analysis::LinearAnalysis& a) {
       os << "\n";
     }
     os << std::string(27, ' ');
-    for (Output o : linear::kAllOutputs) os << fmt("  GAIN %-13.6E", loop.tf(o).gain) << "r=" << loop.tf(o).relative_degree << "  ";
+    for (Output o : linear::kAllOutputs)
+      os << pad("  GAIN " + fmt("%.6E", loop.tf(o).gain) + "  r=" + std::to_string(loop.tf(o).relative_degree), 27);
     os << "\n";
     bool all_cancel = true;
     for (Output o : linear::kAllOutputs) all_cancel = all_cancel && loop.tf(o).origin_cancelled;
