@@ -32,6 +32,7 @@ std::string JsonWriter::escape(const std::string& s) {
 
 std::string JsonWriter::number(double v) {
   if (!std::isfinite(v)) throw std::domain_error("JSON cannot hold a non-finite number");
+  if (v == 0.0) return "0";  // no "-0"
   char b[32];
   std::snprintf(b, sizeof b, "%.17g", v);
   return b;
@@ -53,8 +54,9 @@ void JsonWriter::before_value() {
   }
 }
 
-JsonWriter& JsonWriter::begin_object() {
+void JsonWriter::open(char bracket, bool array) {
   if (!stack_.empty() && stack_.back().array && !after_key_) {
+    // A container inside an array goes on its own line.
     Level& l = stack_.back();
     if (!l.first) os_ << ',';
     l.first = false;
@@ -63,8 +65,12 @@ JsonWriter& JsonWriter::begin_object() {
   } else {
     before_value();
   }
-  os_ << '{';
-  stack_.push_back({false});
+  os_ << bracket;
+  stack_.push_back({array});
+}
+
+JsonWriter& JsonWriter::begin_object() {
+  open('{', false);
   return *this;
 }
 
@@ -78,17 +84,7 @@ JsonWriter& JsonWriter::end_object() {
 }
 
 JsonWriter& JsonWriter::begin_array() {
-  if (!stack_.empty() && stack_.back().array && !after_key_) {
-    Level& l = stack_.back();
-    if (!l.first) os_ << ',';
-    l.first = false;
-    l.has_container = true;
-    os_ << '\n' << std::string(2 * stack_.size(), ' ');
-  } else {
-    before_value();
-  }
-  os_ << '[';
-  stack_.push_back({true});
+  open('[', true);
   return *this;
 }
 

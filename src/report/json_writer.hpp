@@ -34,6 +34,7 @@ class JsonWriter {
 
  private:
   void before_value();
+  void open(char bracket, bool array);
   struct Level {
     bool array;
     bool first = true;
