@@ -23,6 +23,15 @@ add_library(antservo_linear STATIC
 target_include_directories(antservo_linear PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(antservo_linear PUBLIC Eigen3::Eigen yaml-cpp)
 
+# Physics of the nonlinear machine as plain functions (no Simbody): fluid power,
+# calibration against the linear model, gear-mesh backlash and countertorque.
+add_library(antservo_physics STATIC
+  hydraulics/fluid_power.cpp
+  hydraulics/calibration.cpp
+  drivetrain/gear_mesh.cpp
+)
+target_include_directories(antservo_physics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
 add_executable(antservo
   cli/main.cpp
   cli/arguments.cpp

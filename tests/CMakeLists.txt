@@ -8,8 +8,10 @@ add_executable(antservo_tests
   analysis/test_frequency_response.cpp
   report/test_json_writer.cpp
   cli/test_cli.cpp
+  hydraulics/test_fluid_power.cpp
+  drivetrain/test_gear_mesh.cpp
 )
-target_link_libraries(antservo_tests PRIVATE antservo_linear GTest::gtest)
+target_link_libraries(antservo_tests PRIVATE antservo_linear antservo_physics GTest::gtest)
 target_compile_definitions(antservo_tests PRIVATE
   ANTSERVO_EXE="$<TARGET_FILE:antservo>"
   ANTSERVO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

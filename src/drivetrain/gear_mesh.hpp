@@ -1,0 +1,44 @@
+#pragma once
+// Gear-mesh backlash and countertorque preload, as plain functions (no Simbody).
+// Each of the four reducers meets the bullgear through an output mesh of
+// stiffness K_G/4 with a total clearance beta (shared/spec/nonlinear-model.md).
+
+namespace antservo::drivetrain {
+
+/// Dead-zone spring with contact damping. deflection = theta_reducer - theta_bullgear
+/// (motor-shaft rad); zero torque inside |deflection| < clearance/2, beyond it
+///     T = k (deflection -/+ clearance/2) + c d(deflection)/dt,
+/// clamped so that a separating contact never pulls (T keeps the sign of the
+/// overtravel): the torque the reducer applies to the bullgear, N m.
+struct GearMesh {
+  double stiffness = 0.0;        ///< N m/rad (K_G/4 per reducer)
+  double clearance = 0.0;        ///< total backlash beta, rad at the motor shaft
+  double contact_damping = 0.0;  ///< N m s/rad while in contact
+};
+
+enum class MeshContact { Negative = -1, Open = 0, Positive = 1 };
+
+MeshContact mesh_contact(const GearMesh& m, double deflection);
+double mesh_torque(const GearMesh& m, double deflection, double deflection_rate);
+/// Elastic energy stored in the mesh, J.
+double mesh_energy(const GearMesh& m, double deflection);
+/// Signed distance to the nearer contact edge (zero at contact change), for event location:
+/// positive in contact, negative in the gap.
+double mesh_contact_margin(const GearMesh& m, double deflection);
+
+/// Countertorque motors on a regulated pressure P_ct: T_ct = P_ct V_ct on each
+/// reducer body, + on two reducers and - on the other two (sign +1 or -1), so the
+/// net torque on the bullgear is zero while every mesh is preloaded.
+inline double countertorque(double P_ct, double V_ct, int sign) { return sign * P_ct * V_ct; }
+
+/// Torque-bias profile (later DSN practice): the bias follows the drive's load,
+///     T_bias = max(T_min, gain |T_load|), capped at T_max,
+/// so that the mesh preload grows with the load instead of being fixed.
+struct TorqueBiasProfile {
+  double T_min = 0.0;  ///< N m
+  double gain = 0.0;   ///< dimensionless
+  double T_max = 0.0;  ///< N m
+};
+double torque_bias(const TorqueBiasProfile& p, double load_torque);
+
+}  // namespace antservo::drivetrain

@@ -1,0 +1,68 @@
+#include "hydraulics/calibration.hpp"
+
+#include <cmath>
+
+namespace antservo::hydraulics {
+
+namespace {
+void require_positive(double v, const char* name) {
+  if (!(std::isfinite(v) && v > 0.0)) throw CalibrationError(std::string(name) + " must be positive, got " + std::to_string(v));
+}
+}  // namespace
+
+PhysicalDrive calibrate(double J_m, double omega_m, double D_over_C, const DriveDesign& d) {
+  require_positive(J_m, "J_m");
+  require_positive(omega_m, "omega_m");
+  require_positive(d.displacement, "displacement");
+  require_positive(d.bulk_modulus, "bulk_modulus");
+  require_positive(d.P_S - d.P_R, "P_S - P_R");
+  require_positive(d.max_motor_rate, "max_motor_rate");
+  require_positive(d.rated_current, "rated_current");
+  if (!(D_over_C >= 0.0)) throw CalibrationError("D/C must be non-negative");
+  if (!(d.operating_motor_rate >= 0.0)) throw CalibrationError("operating_motor_rate must be non-negative");
+  const double V = d.displacement;
+  const double C = V * V / (J_m * omega_m * omega_m);  // load-pressure compliance C_l/2
+  const double D = D_over_C * C;
+  const double dP = d.P_S - d.P_R;
+  const double valve_slope = V * d.operating_motor_rate / (2.0 * dP);  // k_e/2, k_e = Q0/(2 Delta) = V w0/dP
+  const double leakage = D - valve_slope;
+  if (leakage < 0.0)
+    throw CalibrationError("at the operating rate " + std::to_string(d.operating_motor_rate) +
+                           " rad/s the valve's own flow-pressure slope gives D/C = " +
+                           std::to_string(valve_slope / C) + " 1/s, above the model's " + std::to_string(D_over_C) +
+                           ": choose a lower operating rate");
+  PhysicalDrive p;
+  p.J_m = J_m;
+  p.displacement = V;
+  p.valve.P_S = d.P_S;
+  p.valve.P_R = d.P_R;
+  p.valve.current_limit = d.rated_current;
+  p.valve.K_v = V * d.max_motor_rate / (d.rated_current * std::sqrt(dP / 2.0));
+  p.valve.dP_laminar = d.dP_laminar_fraction * dP / 2.0;
+  p.line.bulk_modulus = d.bulk_modulus;
+  p.line.volume = 2.0 * C * d.bulk_modulus;
+  p.line.leakage = leakage;
+  p.line.relief_pressure = d.relief_pressure;
+  p.line.relief_conductance = d.relief_conductance;
+  return p;
+}
+
+LinearizedDrive linearize(const PhysicalDrive& p, double motor_rate) {
+  const double V = p.displacement;
+  const double dP = p.valve.P_S - p.valve.P_R;
+  const double delta = dP / 2.0;  // edge drop at P_A = P_B
+  LinearizedDrive L;
+  L.C = p.line.volume / p.line.bulk_modulus / 2.0;
+  const double Q0 = V * std::abs(motor_rate);
+  // Edge slope k_e = dQ/dDelta; in the laminar region use the orifice law's own slope.
+  const double opening = Q0 / signed_sqrt_laminar(delta, p.valve.dP_laminar);  // K_v |i|
+  const double k_e = opening * signed_sqrt_laminar_slope(delta, p.valve.dP_laminar);
+  L.valve_slope = k_e / 2.0;
+  L.D = L.valve_slope + p.line.leakage;
+  L.omega_m = std::sqrt(V * V / (p.J_m * L.C));
+  L.D_over_C = L.D / L.C;
+  L.K_q = p.valve.K_v * signed_sqrt_laminar(delta, p.valve.dP_laminar);
+  return L;
+}
+
+}  // namespace antservo::hydraulics

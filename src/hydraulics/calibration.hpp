@@ -1,0 +1,83 @@
+#pragma once
+// Derives the physical drive (servovalve coefficient, line volume, leakage) that
+// reproduces the linear model's hydraulic parameters omega_m and D/C of Hill (1987)
+// at a chosen operating point, and linearizes a physical drive back.
+//
+// Linearization (every mesh in contact, symmetric valve, P_A = P_B at a steady
+// slew of motor rate w0 with no load): with edge drop Delta = (P_S - P_R)/2 and
+// edge flow Q0 = V w0, each edge's flow-pressure slope is k_e = Q0 / (2 Delta);
+// the load pressure P_L = P_A - P_B obeys
+//     (C_l/2) dP_L/dt = K_q di - (k_e/2 + C_L) P_L - V w,
+// so the linear model's C = C_l/2 = volume/(2 beta), D = k_e/2 + C_L,
+// omega_m^2 = V^2 / (J_m C), and D/C = (k_e/2 + C_L)/C. A critical-center valve
+// has k_e = 0 at zero flow: D/C comes from the leakage C_L plus the valve slope
+// at the operating rate, and grows with rate (d_over_c_at_rate).
+// The mean pressure (P_A + P_B)/2 is a separate first-order mode with rate
+// k_e/C_l, not excited by the valve current at a symmetric point.
+#include <stdexcept>
+#include <string>
+
+#include "hydraulics/fluid_power.hpp"
+
+namespace antservo::hydraulics {
+
+/// Physical choices the report does not give, with their sources.
+struct DriveDesign {
+  /// Supply and return pressure, Pa: the report quotes the steady valve drop as
+  /// about 2000 to 2500 psi; 2300 psi supply over a 50 psi return gives 2250 psi.
+  double P_S = 2300.0 * 6894.757293168361;
+  double P_R = 50.0 * 6894.757293168361;
+  /// Effective bulk modulus of oil with hoses, Pa: 100 000 psi, the design value
+  /// recommended by H. E. Merritt, Hydraulic Control Systems (Wiley, 1967).
+  double bulk_modulus = 100000.0 * 6894.757293168361;
+  /// Total displacement of the four motors at the motor shaft, m^3/rad. Assumed:
+  /// 3.0e-5 gives about 470 N m at the motor shaft at full load pressure (about
+  /// 1e7 ft-lb at the axis through 28 700:1).
+  double displacement = 3.0e-5;
+  /// Motor rate at rated current, no load, rad/s: 0.25 deg/s at the axis (an assumed
+  /// maximum slew rate for the 64-m/70-m axes) times 28 700.
+  double max_motor_rate = 0.25 * 3.14159265358979323846 / 180.0 * 28700.0;
+  double rated_current = 0.010;  ///< A: a 10 mA servovalve (assumed)
+  /// Operating point of the calibration, motor rad/s: 2 rad/s is about 0.004 deg/s
+  /// at the axis, a sidereal tracking rate.
+  double operating_motor_rate = 2.0;
+  double dP_laminar_fraction = 0.01;  ///< laminar region as a fraction of the edge drop (P_S - P_R)/2
+  double relief_pressure = 0.0;       ///< Pa; 0 disables the relief valve
+  double relief_conductance = 0.0;    ///< m^3/s / Pa
+};
+
+struct PhysicalDrive {
+  ServovalveParameters valve;
+  LineParameters line;
+  double displacement = 0.0;  ///< m^3/rad
+  double J_m = 0.0;           ///< kg m^2, the motor-side inertia the calibration used
+};
+
+struct LinearizedDrive {
+  double omega_m = 0.0;   ///< rad/s
+  double D_over_C = 0.0;  ///< 1/s
+  double C = 0.0;         ///< load-pressure compliance, m^3/Pa
+  double D = 0.0;         ///< m^3/s / Pa
+  double K_q = 0.0;       ///< flow gain dQ/di at the operating point, m^3/s / A
+  double valve_slope = 0.0;  ///< k_e/2, the valve's part of D
+};
+
+class CalibrationError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// The physical drive that reproduces omega_m and D/C at design.operating_motor_rate.
+/// Throws CalibrationError when no non-negative leakage can (the valve slope at the
+/// operating rate alone exceeds D) or an input is not positive.
+PhysicalDrive calibrate(double J_m, double omega_m, double D_over_C, const DriveDesign& design);
+
+/// Linearization of `drive` at a steady no-load slew of `motor_rate` rad/s.
+LinearizedDrive linearize(const PhysicalDrive& drive, double motor_rate);
+
+/// D/C of the calibrated drive at another steady motor rate, 1/s.
+inline double d_over_c_at_rate(const PhysicalDrive& drive, double motor_rate) {
+  return linearize(drive, motor_rate).D_over_C;
+}
+
+}  // namespace antservo::hydraulics

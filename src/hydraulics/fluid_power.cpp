@@ -1,0 +1,55 @@
+#include "hydraulics/fluid_power.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace antservo::hydraulics {
+
+double signed_sqrt_laminar(double p, double p_t) {
+  const double a = std::abs(p);
+  if (a >= p_t || p_t <= 0.0) return std::copysign(std::sqrt(a), p);
+  const double r = std::sqrt(p_t);
+  return 1.25 * p / r - p * p * p / (4.0 * p_t * p_t * r);
+}
+
+double signed_sqrt_laminar_slope(double p, double p_t) {
+  const double a = std::abs(p);
+  if (a >= p_t || p_t <= 0.0) return a > 0.0 ? 0.5 / std::sqrt(a) : INFINITY;
+  const double r = std::sqrt(p_t);
+  return 1.25 / r - 0.75 * p * p / (p_t * p_t * r);
+}
+
+double orifice_flow(double coefficient, double dP, double dP_laminar) {
+  return coefficient * signed_sqrt_laminar(dP, dP_laminar);
+}
+
+double limit_current(double current, double limit) { return std::clamp(current, -limit, limit); }
+
+PortFlows servovalve_flows(const ServovalveParameters& v, double current, double P_A, double P_B) {
+  const double i = limit_current(current, v.current_limit);
+  const double open = v.K_v * std::abs(i);
+  PortFlows q;
+  if (i >= 0.0) {
+    q.Q_A = orifice_flow(open, v.P_S - P_A, v.dP_laminar);   // supply -> A
+    q.Q_B = -orifice_flow(open, P_B - v.P_R, v.dP_laminar);  // B -> return
+  } else {
+    q.Q_A = -orifice_flow(open, P_A - v.P_R, v.dP_laminar);  // A -> return
+    q.Q_B = orifice_flow(open, v.P_S - P_B, v.dP_laminar);   // supply -> B
+  }
+  return q;
+}
+
+double relief_flow(const LineParameters& l, double p) {
+  if (l.relief_pressure <= 0.0 || p <= l.relief_pressure) return 0.0;
+  return l.relief_conductance * (p - l.relief_pressure);
+}
+
+PressureRates line_pressure_rates(const LineParameters& l, double displacement, const PortFlows& q,
+                                  double motor_rate, double P_A, double P_B) {
+  const double C_l = l.volume / l.bulk_modulus;
+  const double leak = l.leakage * (P_A - P_B);
+  const double motor = displacement * motor_rate;
+  return {(q.Q_A - motor - leak - relief_flow(l, P_A)) / C_l, (q.Q_B + motor + leak - relief_flow(l, P_B)) / C_l};
+}
+
+}  // namespace antservo::hydraulics

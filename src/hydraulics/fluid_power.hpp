@@ -1,0 +1,67 @@
+#pragma once
+// Fluid-power physics of one antenna axis drive, as plain functions (no Simbody):
+// the square-root orifice with a laminar region, the four-way critical-center
+// servovalve on lines A and B, line compliance, cross-port leakage, the relief
+// limit, the hydraulic motor. All SI: pressure Pa, flow m^3/s, displacement
+// m^3/rad (all four motors together, referred to the motor shaft), torque N m.
+// The physics is that of shared/spec/nonlinear-model.md; the linear model of
+// Hill (1987) is its linearization (see calibration.hpp).
+
+namespace antservo::hydraulics {
+
+/// Signed square root with a C1 laminar region: sign(p) sqrt(|p|) for |p| >= p_t,
+/// and (5/4) p / sqrt(p_t) - p^3 / (4 p_t^(5/2)) inside, which matches the value and
+/// the slope at |p| = p_t and keeps the slope finite (5 / (4 sqrt(p_t))) at p = 0.
+double signed_sqrt_laminar(double p, double p_t);
+double signed_sqrt_laminar_slope(double p, double p_t);
+
+/// Orifice Q = coefficient * signed_sqrt_laminar(dP, dP_laminar): flow reverses with the drop.
+double orifice_flow(double coefficient, double dP, double dP_laminar);
+
+struct ServovalveParameters {
+  double K_v = 0.0;           ///< flow coefficient per metering edge, m^3/s / (A Pa^0.5)
+  double current_limit = 0.0; ///< valve current limit (saturation), A
+  double P_S = 0.0;           ///< supply pressure, Pa
+  double P_R = 0.0;           ///< return pressure, Pa
+  double dP_laminar = 0.0;    ///< drop below which an edge flow is laminar, Pa
+};
+
+struct PortFlows {
+  double Q_A = 0.0;  ///< flow into line A, m^3/s
+  double Q_B = 0.0;  ///< flow into line B, m^3/s
+};
+
+/// Critical-center four-way valve: i > 0 opens supply -> A and B -> return,
+/// i < 0 opens supply -> B and A -> return; each edge an orifice of opening
+/// K_v |i|. The current is clamped to +-current_limit first.
+PortFlows servovalve_flows(const ServovalveParameters& v, double current, double P_A, double P_B);
+
+/// Clamps the valve current to its limit.
+double limit_current(double current, double limit);
+
+struct LineParameters {
+  double volume = 0.0;        ///< oil volume of one line (A or B) with the motor chambers, m^3
+  double bulk_modulus = 0.0;  ///< effective bulk modulus of oil and hose, Pa
+  double leakage = 0.0;       ///< cross-port leakage coefficient C_L, m^3/s / Pa
+  double relief_pressure = 0.0;     ///< relief setting, Pa (0: no relief valve)
+  double relief_conductance = 0.0;  ///< relief flow per Pa above the setting, m^3/s / Pa
+};
+
+/// Flow through a relief valve to return when p exceeds its setting.
+double relief_flow(const LineParameters& l, double p);
+
+struct PressureRates {
+  double dP_A = 0.0;  ///< Pa/s
+  double dP_B = 0.0;  ///< Pa/s
+};
+
+/// Line continuity: C_l dP_A/dt = Q_A - V w - C_L (P_A - P_B) - relief(P_A), and
+/// C_l dP_B/dt = Q_B + V w + C_L (P_A - P_B) - relief(P_B), C_l = volume / bulk_modulus,
+/// w the motor rate relative to its housing (rad/s), V the total displacement (m^3/rad).
+PressureRates line_pressure_rates(const LineParameters& l, double displacement, const PortFlows& q,
+                                  double motor_rate, double P_A, double P_B);
+
+/// Motor torque V (P_A - P_B), N m, acting on the rotor and, reversed, on the housing.
+inline double motor_torque(double displacement, double P_A, double P_B) { return displacement * (P_A - P_B); }
+
+}  // namespace antservo::hydraulics
