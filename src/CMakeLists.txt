@@ -32,6 +32,34 @@ add_library(antservo_physics STATIC
 )
 target_include_directories(antservo_physics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
+# SUNDIALS CVODE, isolated: the static SUNDIALS archives go into this shared
+# library with all their symbols hidden, so the old SUNDIALS copy exported by
+# libSimTKmath can never be bound in its place (or it in SUNDIALS' place).
+find_library(SUNDIALS_CVODE_A NAMES libsundials_cvode.a REQUIRED)
+find_library(SUNDIALS_NVECSERIAL_A NAMES libsundials_nvecserial.a REQUIRED)
+find_library(SUNDIALS_SUNMATDENSE_A NAMES libsundials_sunmatrixdense.a REQUIRED)
+find_library(SUNDIALS_SUNLINSOLDENSE_A NAMES libsundials_sunlinsoldense.a REQUIRED)
+add_library(antservo_cvode SHARED simulation/cvode_integrator.cpp)
+target_include_directories(antservo_cvode PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+set_target_properties(antservo_cvode PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+target_link_libraries(antservo_cvode PRIVATE
+  ${SUNDIALS_CVODE_A} ${SUNDIALS_SUNLINSOLDENSE_A} ${SUNDIALS_SUNMATDENSE_A} ${SUNDIALS_NVECSERIAL_A})
+target_link_options(antservo_cvode PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)
+
+# The nonlinear machine: Simbody bodies and force elements over the physics
+# above, integrated by CVODE (isolated in antservo_cvode) or Simbody's integrators.
+find_package(Simbody REQUIRED)
+add_library(antservo_nonlinear STATIC
+  multibody/axis_machine.cpp
+  simulation/simulate.cpp
+)
+target_include_directories(antservo_nonlinear PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${Simbody_INCLUDE_DIR})
+target_link_libraries(antservo_nonlinear PUBLIC antservo_physics antservo_linear antservo_cvode ${Simbody_LIBRARIES})
+# Debian's Simbody 3.7 is built without NDEBUG and some of its inline classes change
+# layout under NDEBUG (seen: a crash in ListOfDependents at realizeTopology), so
+# every translation unit that includes Simbody headers is compiled without it.
+target_compile_options(antservo_nonlinear PUBLIC -UNDEBUG)
+
 add_executable(antservo
   cli/main.cpp
   cli/arguments.cpp

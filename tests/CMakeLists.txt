@@ -16,4 +16,11 @@ target_compile_definitions(antservo_tests PRIVATE
   ANTSERVO_EXE="$<TARGET_FILE:antservo>"
   ANTSERVO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(antservo_tests antservo)
+
+add_executable(antservo_nonlinear_tests
+  test_main.cpp
+  simulation/test_axis_machine.cpp
+)
+target_link_libraries(antservo_nonlinear_tests PRIVATE antservo_nonlinear GTest::gtest)
+gtest_discover_tests(antservo_nonlinear_tests DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(antservo_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,370 @@
+#include "multibody/axis_machine.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "hydraulics/fluid_power.hpp"
+
+namespace antservo::multibody {
+
+namespace {
+constexpr int kReducers = 4;
+constexpr std::array<int, 4> kCountertorqueSign = {+1, +1, -1, -1};
+enum Z { kPA = 0, kPB, kXM, kXM1, kCommandAngle, kHydraulicWork, kDissipated, kExternalWork, kZCount };
+}  // namespace
+
+struct AxisMachine::Impl {
+  MachineParameters p;
+  MachineInputs in;
+  SimTK::MultibodySystem system;
+  SimTK::SimbodyMatterSubsystem matter;
+  SimTK::GeneralForceSubsystem forces;
+  SimTK::MobilizedBody bull;
+  std::vector<SimTK::MobilizedBody> modes;
+  SimTK::MobilizedBody A1, A2;
+  bool has_alidade = false;
+  std::array<SimTK::MobilizedBody, kReducers> reducers;
+  SimTK::SubsystemIndex control_index;
+  // derived
+  drivetrain::GearMesh mesh;
+  double T_ct = 0.0, K_q = 0.0, k_e = 0.0, P_mid = 0.0, V = 0.0;
+  hydraulics::LineParameters line;
+
+  Impl(const MachineParameters& params, MachineInputs inputs)
+      : p(params), in(std::move(inputs)), matter(system), forces(system) {}
+
+  const SimTK::Vector& z(const SimTK::State& s) const { return s.getZ(control_index); }
+  double q(const SimTK::MobilizedBody& b, const SimTK::State& s) const { return b.getOneQ(s, 0); }
+  double u(const SimTK::MobilizedBody& b, const SimTK::State& s) const { return b.getOneU(s, 0); }
+  double housing_q(const SimTK::State& s) const { return has_alidade ? q(A1, s) : 0.0; }
+  double housing_u(const SimTK::State& s) const { return has_alidade ? u(A1, s) : 0.0; }
+
+  double tachometer(const SimTK::State& s) const {
+    double t = 0.0;
+    for (const auto& r : reducers) t += u(r, s);
+    return t / kReducers;
+  }
+  double encoder_angle(const SimTK::State& s) const { return q(bull, s) - housing_q(s); }
+  double encoder_rate(const SimTK::State& s) const { return u(bull, s) - housing_u(s); }
+  double rate_command(const SimTK::State& s) const {
+    const double t = s.getTime();
+    double r = 0.0;
+    if (in.position_command) {
+      r = p.options.position_gain * (in.position_command(t) - encoder_angle(s));
+      if (in.position_rate) r += in.position_rate(t);
+    } else if (in.rate_command) {
+      r = in.rate_command(t);
+    }
+    if (p.options.rate_limit > 0.0) r = std::clamp(r, -p.options.rate_limit, p.options.rate_limit);
+    return r;
+  }
+  /// Valve current demand from the rate loop: omega_m^2 u = K_r (r - x3) + xM + xM+1, i = u V / K_q.
+  double current_demand(const SimTK::State& s) const {
+    const auto& ax = p.axis;
+    const SimTK::Vector& zz = z(s);
+    const double wm2 = ax.omega_m * ax.omega_m;
+    const double drive = ax.K_r * (rate_command(s) - tachometer(s)) + zz[kXM] + zz[kXM1];
+    return drive / wm2 * V / K_q;
+  }
+  hydraulics::PortFlows valve_flows(double current, double PA, double PB) const {
+    const double i = hydraulics::limit_current(current, p.drive.valve.current_limit);
+    if (p.options.linearized_orifice)
+      return {K_q * i - k_e * (PA - P_mid), -K_q * i - k_e * (PB - P_mid)};
+    return hydraulics::servovalve_flows(p.drive.valve, i, PA, PB);
+  }
+  double deflection(int k, const SimTK::State& s) const { return q(reducers[k], s) + housing_q(s) - q(bull, s); }
+  double deflection_rate(int k, const SimTK::State& s) const { return u(reducers[k], s) + housing_u(s) - u(bull, s); }
+  double mesh_torque(int k, const SimTK::State& s) const {
+    const double x = deflection(k, s), xd = deflection_rate(k, s);
+    if (p.options.backlash) return drivetrain::mesh_torque(mesh, x, xd);
+    return mesh.stiffness * x + mesh.contact_damping * xd;  // permanently engaged, linear
+  }
+  double mesh_elastic(int k, const SimTK::State& s) const {
+    const double x = deflection(k, s);
+    if (p.options.backlash) return drivetrain::mesh_torque(mesh, x, 0.0) == 0.0 ? 0.0 : mesh.stiffness * (x - std::copysign(0.5 * mesh.clearance, x));
+    return mesh.stiffness * x;
+  }
+  double mesh_energy(int k, const SimTK::State& s) const {
+    const double x = deflection(k, s);
+    if (p.options.backlash) return drivetrain::mesh_energy(mesh, x);
+    return 0.5 * mesh.stiffness * x * x;
+  }
+  double wind(const SimTK::State& s) const { return in.wind_torque ? in.wind_torque(s.getTime()) : 0.0; }
+};
+
+namespace {
+
+/// Linear torsional spring and damper between two pins about the common axis
+/// (b may be null: ground): T = -K (q_a - q_b) - D (u_a - u_b) on a, +T on b.
+class RelativeSpring : public SimTK::Force::Custom::Implementation {
+ public:
+  RelativeSpring(SimTK::MobilizedBody a, const SimTK::MobilizedBody* b, double K, double D)
+      : a_(a), has_b_(b != nullptr), K_(K), D_(D) {
+    if (b) b_ = *b;
+  }
+  void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>&, SimTK::Vector_<SimTK::Vec3>&,
+                 SimTK::Vector& mobility) const override {
+    const double dq = a_.getOneQ(s, 0) - (has_b_ ? b_.getOneQ(s, 0) : 0.0);
+    const double du = a_.getOneU(s, 0) - (has_b_ ? b_.getOneU(s, 0) : 0.0);
+    const double T = -K_ * dq - D_ * du;
+    a_.applyOneMobilityForce(s, 0, T, mobility);
+    if (has_b_) b_.applyOneMobilityForce(s, 0, -T, mobility);
+  }
+  SimTK::Real calcPotentialEnergy(const SimTK::State& s) const override {
+    const double dq = a_.getOneQ(s, 0) - (has_b_ ? b_.getOneQ(s, 0) : 0.0);
+    return 0.5 * K_ * dq * dq;
+  }
+
+ private:
+  SimTK::MobilizedBody a_, b_;
+  bool has_b_;
+  double K_, D_;
+};
+
+/// The four output meshes (drivetrain::mesh_torque on theta_Mk + theta_A1 - theta_B):
+/// -T on reducer k and on its housing J_A1, +T on the bullgear.
+class GearMeshForce : public SimTK::Force::Custom::Implementation {
+ public:
+  explicit GearMeshForce(const AxisMachine::Impl* m) : m_(m) {}
+  void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>&, SimTK::Vector_<SimTK::Vec3>&,
+                 SimTK::Vector& mobility) const override {
+    for (int k = 0; k < kReducers; ++k) {
+      const double T = m_->mesh_torque(k, s);
+      m_->reducers[k].applyOneMobilityForce(s, 0, -T, mobility);
+      if (m_->has_alidade) m_->A1.applyOneMobilityForce(s, 0, -T, mobility);
+      m_->bull.applyOneMobilityForce(s, 0, T, mobility);
+    }
+  }
+  SimTK::Real calcPotentialEnergy(const SimTK::State& s) const override {
+    double e = 0.0;
+    for (int k = 0; k < kReducers; ++k) e += m_->mesh_energy(k, s);
+    return e;
+  }
+
+ private:
+  const AxisMachine::Impl* m_;
+};
+
+/// Hydraulic motor torques V/4 (P_A - P_B) and countertorques +-P_ct V_ct on each
+/// reducer coordinate (relative to the housing, so no reaction term in these
+/// coordinates), and the wind torque on the bullgear.
+class DriveForce : public SimTK::Force::Custom::Implementation {
+ public:
+  explicit DriveForce(const AxisMachine::Impl* m) : m_(m) {}
+  void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>&, SimTK::Vector_<SimTK::Vec3>&,
+                 SimTK::Vector& mobility) const override {
+    const SimTK::Vector& z = m_->z(s);
+    const double Th = hydraulics::motor_torque(m_->V / kReducers, z[kPA], z[kPB]);
+    for (int k = 0; k < kReducers; ++k)
+      m_->reducers[k].applyOneMobilityForce(s, 0, Th + kCountertorqueSign[k] * m_->T_ct, mobility);
+    m_->bull.applyOneMobilityForce(s, 0, m_->wind(s), mobility);
+  }
+  SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0.0; }
+
+ private:
+  const AxisMachine::Impl* m_;
+};
+
+/// Z states: line pressures, rate-loop networks, the integral of the rate command,
+/// and the energy accumulators (hydraulic work, dissipation, external work).
+class ControlGuts : public SimTK::Subsystem::Guts {
+ public:
+  explicit ControlGuts(const AxisMachine::Impl* m) : Guts("antservo control", "1"), m_(m) {}
+  Guts* cloneImpl() const override { return new ControlGuts(*this); }
+  int realizeSubsystemTopologyImpl(SimTK::State& s) const override {
+    allocateZ(s, SimTK::Vector(kZCount, 0.0));
+    return 0;
+  }
+  int realizeSubsystemAccelerationImpl(const SimTK::State& s) const override {
+    const AxisMachine::Impl& m = *m_;
+    const auto& ax = m.p.axis;
+    const SimTK::Vector& z = getZ(s);
+    SimTK::Vector& zd = updZDot(s);
+    const double tach = m.tachometer(s), r = m.rate_command(s);
+    const double i = m.current_demand(s);
+    const hydraulics::PortFlows q = m.valve_flows(i, z[kPA], z[kPB]);
+    const hydraulics::PressureRates pr = hydraulics::line_pressure_rates(m.line, m.V, q, tach, z[kPA], z[kPB]);
+    zd[kPA] = pr.dP_A;
+    zd[kPB] = pr.dP_B;
+    const auto& rl = ax.rate_loop;
+    zd[kXM] = -ax.K_r * (rl.feedback_zero - rl.feedback_pole) * tach - rl.feedback_pole * z[kXM];
+    zd[kXM1] = (rl.forward_zero - rl.forward_pole) * (ax.K_r * (r - tach) + z[kXM]) - rl.forward_pole * z[kXM1];
+    zd[kCommandAngle] = m.in.position_command ? 0.0 : r;
+    // Power bookkeeping.
+    const double Th = hydraulics::motor_torque(m.V / kReducers, z[kPA], z[kPB]);
+    double hyd = 0.0, ext = m.wind(s) * m.u(m.bull, s), diss = 0.0;
+    for (int k = 0; k < kReducers; ++k) {
+      const double w = m.u(m.reducers[k], s);
+      hyd += Th * w;
+      ext += kCountertorqueSign[k] * m.T_ct * w;
+      diss += (m.mesh_torque(k, s) - m.mesh_elastic(k, s)) * m.deflection_rate(k, s);
+    }
+    for (std::size_t j = 0; j < m.modes.size(); ++j) {
+      const double du = m.u(m.modes[j], s) - m.u(m.bull, s);
+      diss += ax.D[j] * du * du;
+    }
+    zd[kHydraulicWork] = hyd;
+    zd[kDissipated] = diss;
+    zd[kExternalWork] = ext;
+    return 0;
+  }
+
+ private:
+  const AxisMachine::Impl* m_;
+};
+
+class ControlSubsystem : public SimTK::Subsystem {
+ public:
+  ControlSubsystem(SimTK::MultibodySystem& sys, const AxisMachine::Impl* m) {
+    adoptSubsystemGuts(new ControlGuts(m));
+    sys.adoptSubsystem(*this);
+  }
+};
+
+SimTK::Body::Rigid rotor(double J) {
+  // Only the inertia about the pin axis (z) matters; a sphere-like inertia keeps it valid.
+  return SimTK::Body::Rigid(SimTK::MassProperties(1.0, SimTK::Vec3(0), SimTK::Inertia(J, J, J)));
+}
+
+}  // namespace
+
+MachineParameters machine_parameters(const model::AxisModel& model, const linear::LumpedAxisOptions& lump_options,
+                                     const hydraulics::DriveDesign& design, const MachineOptions& options) {
+  MachineParameters p;
+  p.axis = linear::lump(model, lump_options);
+  p.drive = hydraulics::calibrate(model.J_m, model.omega_m, model.D_over_C, design);
+  p.calibration_rate = design.operating_motor_rate;
+  p.gear_ratio = model.gear_ratio;
+  p.options = options;
+  return p;
+}
+
+AxisMachine::AxisMachine(const MachineParameters& params, MachineInputs inputs)
+    : impl_(std::make_unique<Impl>(params, std::move(inputs))) {
+  Impl& m = *impl_;
+  const auto& ax = m.p.axis;
+  const auto& o = m.p.options;
+  if (o.backlash && !(o.clearance > 0.0)) throw std::invalid_argument("backlash on needs a positive clearance");
+  m.V = m.p.drive.displacement;
+  m.line = m.p.drive.line;
+  if (!o.leakage) m.line.leakage = 0.0;
+  const hydraulics::LinearizedDrive lin = hydraulics::linearize(m.p.drive, m.p.calibration_rate);
+  m.K_q = lin.K_q;
+  m.k_e = 2.0 * lin.valve_slope;
+  m.P_mid = 0.5 * (m.p.drive.valve.P_S + m.p.drive.valve.P_R);
+  m.T_ct = o.countertorque_pressure * o.countertorque_displacement;
+  m.mesh.stiffness = ax.K_G / kReducers;
+  m.mesh.clearance = o.backlash ? o.clearance : 0.0;
+  m.mesh.contact_damping = o.contact_damping_ratio * 2.0 * std::sqrt(m.mesh.stiffness * ax.J_m / kReducers);
+
+  const SimTK::Transform X;
+  m.bull = SimTK::MobilizedBody::Pin(m.matter.Ground(), X, rotor(ax.J_B), X);
+  for (int i = 0; i < ax.modes; ++i) {
+    m.modes.push_back(SimTK::MobilizedBody::Pin(m.matter.Ground(), X, rotor(ax.J[i]), X));
+    SimTK::Force::Custom(m.forces, new RelativeSpring(m.modes.back(), &m.bull, ax.K[i], ax.D[i]));
+  }
+  if (ax.has_alidade) {
+    m.has_alidade = true;
+    m.A1 = SimTK::MobilizedBody::Pin(m.matter.Ground(), X, rotor(ax.J_A1), X);
+    m.A2 = SimTK::MobilizedBody::Pin(m.matter.Ground(), X, rotor(ax.J_A2), X);
+    SimTK::Force::Custom(m.forces, new RelativeSpring(m.A1, &m.A2, ax.K_A1, 0.0));
+    SimTK::Force::Custom(m.forces, new RelativeSpring(m.A2, nullptr, ax.K_A2, 0.0));
+  }
+  for (int k = 0; k < kReducers; ++k)
+    m.reducers[k] = SimTK::MobilizedBody::Pin(m.matter.Ground(), X, rotor(ax.J_m / kReducers), X);
+  SimTK::Force::Custom(m.forces, new GearMeshForce(&m));
+  SimTK::Force::Custom(m.forces, new DriveForce(&m));
+  ControlSubsystem control(m.system, &m);
+  m.control_index = control.getMySubsystemIndex();
+  m.system.realizeTopology();
+}
+
+AxisMachine::~AxisMachine() = default;
+
+const SimTK::MultibodySystem& AxisMachine::system() const { return impl_->system; }
+SimTK::MultibodySystem& AxisMachine::system() { return impl_->system; }
+const MachineParameters& AxisMachine::parameters() const { return impl_->p; }
+
+SimTK::State AxisMachine::initial_state() const {
+  const Impl& m = *impl_;
+  SimTK::State s = m.system.getDefaultState();
+  // Preloaded equilibrium: each mesh carries its countertorque.
+  for (int k = 0; k < kReducers; ++k) {
+    const double T = kCountertorqueSign[k] * m.T_ct;
+    double x = T / m.mesh.stiffness;
+    if (m.p.options.backlash && T != 0.0) x += std::copysign(0.5 * m.mesh.clearance, T);
+    m.reducers[k].setOneQ(s, 0, x);
+  }
+  SimTK::Vector& z = s.updZ(m.control_index);
+  z[kPA] = m.P_mid;
+  z[kPB] = m.P_mid;
+  m.system.realizeModel(s);
+  return s;
+}
+
+MachineSample AxisMachine::sample(const SimTK::State& s) const {
+  const Impl& m = *impl_;
+  m.system.realize(s, SimTK::Stage::Acceleration);
+  MachineSample o;
+  const SimTK::Vector& z = m.z(s);
+  o.time = s.getTime();
+  o.rate_command = m.rate_command(s);
+  o.tachometer = m.tachometer(s);
+  o.encoder_angle = m.encoder_angle(s);
+  o.encoder_rate = m.encoder_rate(s);
+  const auto& ax = m.p.axis;
+  o.autocollimator_angle = ax.a0 * m.q(m.bull, s);
+  o.autocollimator_rate = ax.a0 * m.u(m.bull, s);
+  for (std::size_t j = 0; j < m.modes.size(); ++j) {
+    o.autocollimator_angle += ax.a[j] * m.q(m.modes[j], s);
+    o.autocollimator_rate += ax.a[j] * m.u(m.modes[j], s);
+  }
+  o.position_command = m.in.position_command ? m.in.position_command(o.time) : z[kCommandAngle];
+  o.P_A = z[kPA];
+  o.P_B = z[kPB];
+  o.valve_current_demand = m.current_demand(s);
+  o.valve_current = hydraulics::limit_current(o.valve_current_demand, m.p.drive.valve.current_limit);
+  o.saturated = std::abs(o.valve_current_demand) > m.p.drive.valve.current_limit;
+  for (int k = 0; k < kReducers; ++k) {
+    o.mesh_deflection[k] = m.deflection(k, s);
+    o.mesh_contact[k] = m.p.options.backlash ? static_cast<int>(drivetrain::mesh_contact(m.mesh, o.mesh_deflection[k]))
+                                             : (o.mesh_deflection[k] >= 0 ? 1 : -1);
+    o.mesh_torque[k] = m.mesh_torque(k, s);
+    o.countertorque[k] = kCountertorqueSign[k] * m.T_ct;
+  }
+  o.wind_torque = m.wind(s);
+  o.kinetic = m.system.calcKineticEnergy(s);
+  o.potential = m.system.calcPotentialEnergy(s);
+  o.hydraulic_work = z[kHydraulicWork];
+  o.dissipated = z[kDissipated];
+  o.external_work = z[kExternalWork];
+  return o;
+}
+
+int AxisMachine::root_count() const { return (impl_->p.options.backlash ? kReducers : 0) + 1; }
+
+void AxisMachine::roots(const SimTK::State& s, double* g) const {
+  const Impl& m = *impl_;
+  m.system.realize(s, SimTK::Stage::Velocity);
+  int n = 0;
+  if (m.p.options.backlash)
+    for (int k = 0; k < kReducers; ++k) g[n++] = drivetrain::mesh_contact_margin(m.mesh, m.deflection(k, s));
+  g[n++] = std::abs(m.current_demand(s)) - m.p.drive.valve.current_limit;
+}
+
+std::vector<double> AxisMachine::absolute_tolerances(double scale) const {
+  const Impl& m = *impl_;
+  const SimTK::State& s = m.system.getDefaultState();
+  const int nq = s.getNQ(), nu = s.getNU(), nz = s.getNZ();
+  std::vector<double> atol;
+  // angles: 1e-9 rad at the motor shaft ~ 2e-12 deg at the axis; rates 1e-8 rad/s
+  for (int i = 0; i < nq; ++i) atol.push_back(1e-9 * scale);
+  for (int i = 0; i < nu; ++i) atol.push_back(1e-8 * scale);
+  const double energy = 1e-9 * scale;
+  const double zscale[kZCount] = {1.0 * scale, 1.0 * scale, 1e-6 * scale, 1e-6 * scale, 1e-9 * scale, energy, energy, energy};
+  for (int i = 0; i < nz; ++i) atol.push_back(zscale[std::min(i, kZCount - 1)]);
+  return atol;
+}
+
+}  // namespace antservo::multibody

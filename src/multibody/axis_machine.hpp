@@ -1,0 +1,115 @@
+#pragma once
+// The nonlinear machine of one antenna axis (shared/spec/nonlinear-model.md), in
+// Simbody, everything referred to the motor shaft as in the linear model:
+//   bodies: one MobilizedBody::Pin about the common axis for the bullgear J_B, each
+//     modal inertia J_i, the alidade J_A1, J_A2 (elevation) and four gear reducers
+//     (J_m/4 each, coordinate = motor angle relative to its housing J_A1 or ground);
+//   forces: modal springs K_i with dampers D_i and alidade springs K_A1, K_A2
+//     (RelativeSpring), each reducer's output mesh a dead-zone spring of stiffness
+//     K_G/4 on the deflection theta_Mk + theta_A1 - theta_B (GearMeshForce, over
+//     drivetrain/gear_mesh.hpp), the hydraulic motor torques V/4 (P_A - P_B) and the
+//     countertorques +-T_ct (DriveForce, over hydraulics/fluid_power.hpp), and the
+//     wind torque on the bullgear;
+//   continuous Z states of a custom subsystem (ControlSubsystem): line pressures
+//     P_A, P_B, the rate-loop network states xM, xM+1 (linear-model equations) and
+//     energy accumulators, so one (q, u, z) holds the whole machine.
+// As in the report, the housing-acceleration term of the motor equation (1/N_r) is
+// left out: each reducer coordinate is its own pin.
+// Never `using namespace SimTK` here: Eigen headers must stay usable elsewhere.
+#include <Simbody.h>
+
+#include <array>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "drivetrain/gear_mesh.hpp"
+#include "hydraulics/calibration.hpp"
+#include "linear/lumped_axis.hpp"
+#include "model/axis_model.hpp"
+
+namespace antservo::multibody {
+
+/// Model options: each simplification of the report is a switch, on by default
+/// where the report makes it.
+struct MachineOptions {
+  bool linearized_orifice = true;   ///< report: linearized valve (false: sqrt-orifice edges)
+  bool backlash = false;            ///< report: backlash removed by countertorque (true: dead-zone meshes)
+  bool leakage = true;              ///< cross-port leakage (false: C_L = 0, D from the valve only)
+  double clearance = 0.0;           ///< total output-mesh backlash beta, motor-shaft rad
+  double contact_damping_ratio = 0.02;  ///< mesh contact damping as a ratio of 2 sqrt(k J_m/4)
+  double countertorque_pressure = 0.0;  ///< P_ct, Pa
+  double countertorque_displacement = 0.0;  ///< V_ct of each countertorque motor, m^3/rad
+  double position_gain = 0.0;       ///< position loop K_p, 1/s (0: rate command only)
+  double rate_limit = 0.0;          ///< |rate command| limit, motor rad/s (0: none)
+};
+
+struct MachineParameters {
+  linear::LumpedAxis axis;           ///< structure, motor, rate loop (SI, motor shaft)
+  hydraulics::PhysicalDrive drive;   ///< valve, lines, displacement
+  double calibration_rate = 0.0;     ///< motor rad/s at which the linearized orifice holds
+  double gear_ratio = 1.0;
+  MachineOptions options;
+};
+
+/// Parameters from a model description: the lumped axis of the linear model, the
+/// drive calibrated to its omega_m and D/C (hydraulics::calibrate), the options.
+MachineParameters machine_parameters(const model::AxisModel& model, const linear::LumpedAxisOptions& lump_options,
+                                     const hydraulics::DriveDesign& design, const MachineOptions& options);
+
+/// Time functions supplied by a scenario, all at the motor shaft.
+struct MachineInputs {
+  std::function<double(double)> rate_command;      ///< rad/s (rate loop input), or
+  std::function<double(double)> position_command;  ///< rad (encoder angle), used when set
+  std::function<double(double)> position_rate;     ///< rad/s, feed-forward of the position command
+  std::function<double(double)> wind_torque;       ///< N m on the bullgear
+};
+
+/// What a user reads off one instant.
+struct MachineSample {
+  double time = 0.0;
+  double rate_command = 0.0;     ///< motor rad/s
+  double tachometer = 0.0;       ///< mean motor rate relative to housing, rad/s
+  double encoder_angle = 0.0, encoder_rate = 0.0;       ///< rad, rad/s (bullgear relative to alidade)
+  double autocollimator_angle = 0.0, autocollimator_rate = 0.0;
+  double position_command = 0.0; ///< rad (integral of the rate command for rate scenarios)
+  double P_A = 0.0, P_B = 0.0;   ///< Pa
+  double valve_current = 0.0;    ///< A, after the limit
+  double valve_current_demand = 0.0;  ///< A, before the limit
+  bool saturated = false;
+  std::array<double, 4> mesh_deflection{};  ///< motor rad
+  std::array<int, 4> mesh_contact{};        ///< -1, 0, +1
+  std::array<double, 4> mesh_torque{};      ///< N m
+  std::array<double, 4> countertorque{};    ///< N m
+  double wind_torque = 0.0;      ///< N m at the bullgear (motor shaft)
+  double kinetic = 0.0, potential = 0.0;    ///< J
+  double hydraulic_work = 0.0, dissipated = 0.0, external_work = 0.0;  ///< J, integrated
+};
+
+class AxisMachine {
+ public:
+  AxisMachine(const MachineParameters& p, MachineInputs inputs);
+  ~AxisMachine();
+
+  const SimTK::MultibodySystem& system() const;
+  SimTK::MultibodySystem& system();
+  /// The preloaded equilibrium at rest (meshes at +-T_ct, pressures at mid supply).
+  SimTK::State initial_state() const;
+  /// Realizes `s` to Acceleration and reads the signals.
+  MachineSample sample(const SimTK::State& s) const;
+  /// Root functions for event location: mesh contact margins (4, when backlash is on)
+  /// and the valve saturation margin |i| - limit.
+  int root_count() const;
+  void roots(const SimTK::State& s, double* g) const;
+  /// Absolute tolerances per Y entry (q, u, z), scaled to each state's size.
+  std::vector<double> absolute_tolerances(double scale) const;
+  const MachineParameters& parameters() const;
+
+  struct Impl;  ///< the Simbody system and the force elements' shared state (opaque)
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace antservo::multibody

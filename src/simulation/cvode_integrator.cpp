@@ -1,0 +1,131 @@
+#include "simulation/cvode_integrator.hpp"
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <cstdio>
+#include <stdexcept>
+
+namespace antservo::simulation {
+
+OdeSystem::~OdeSystem() = default;
+
+struct CvodeIntegrator::Impl {
+  OdeSystem& sys;
+  SUNContext ctx = nullptr;
+  void* mem = nullptr;
+  N_Vector y = nullptr, atol = nullptr;
+  SUNMatrix A = nullptr;
+  SUNLinearSolver LS = nullptr;
+  std::vector<int> roots;
+  std::string error;
+  explicit Impl(OdeSystem& s) : sys(s) {}
+  ~Impl() {
+    if (mem) CVodeFree(&mem);
+    if (LS) SUNLinSolFree(LS);
+    if (A) SUNMatDestroy(A);
+    if (y) N_VDestroy(y);
+    if (atol) N_VDestroy(atol);
+    if (ctx) SUNContext_Free(&ctx);
+  }
+  static int rhs(realtype t, N_Vector yv, N_Vector ydot, void* data) {
+    auto* self = static_cast<Impl*>(data);
+    return self->sys.derivative(t, N_VGetArrayPointer(yv), N_VGetArrayPointer(ydot));
+  }
+  static int root(realtype t, N_Vector yv, realtype* g, void* data) {
+    auto* self = static_cast<Impl*>(data);
+    return self->sys.roots(t, N_VGetArrayPointer(yv), g);
+  }
+  static void on_error(int code, const char* module, const char* function, char* msg, void* data) {
+    auto* self = static_cast<Impl*>(data);
+    self->error = std::string(module) + "/" + function + " (flag " + std::to_string(code) + "): " + msg;
+  }
+};
+
+namespace {
+void check(int flag, const char* what) {
+  if (flag < 0) throw std::runtime_error(std::string("CVODE setup failed in ") + what + " (flag " + std::to_string(flag) + ")");
+}
+}  // namespace
+
+CvodeIntegrator::CvodeIntegrator(OdeSystem& system, double t0, const double* y0, const CvodeOptions& o)
+    : impl_(std::make_unique<Impl>(system)) {
+  const int n = system.size();
+  if (static_cast<int>(o.absolute_tolerance.size()) != n)
+    throw std::invalid_argument("CvodeIntegrator: one absolute tolerance per state is required");
+  Impl& m = *impl_;
+  check(SUNContext_Create(nullptr, &m.ctx), "SUNContext_Create");
+  m.y = N_VNew_Serial(n, m.ctx);
+  m.atol = N_VNew_Serial(n, m.ctx);
+  for (int i = 0; i < n; ++i) {
+    NV_Ith_S(m.y, i) = y0[i];
+    NV_Ith_S(m.atol, i) = o.absolute_tolerance[static_cast<std::size_t>(i)];
+  }
+  m.mem = CVodeCreate(CV_BDF, m.ctx);
+  if (!m.mem) throw std::runtime_error("CVodeCreate failed");
+  check(CVodeSetErrHandlerFn(m.mem, &Impl::on_error, &m), "CVodeSetErrHandlerFn");
+  check(CVodeInit(m.mem, &Impl::rhs, t0, m.y), "CVodeInit");
+  check(CVodeSVtolerances(m.mem, o.relative_tolerance, m.atol), "CVodeSVtolerances");
+  check(CVodeSetUserData(m.mem, &m), "CVodeSetUserData");
+  m.A = SUNDenseMatrix(n, n, m.ctx);
+  m.LS = SUNLinSol_Dense(m.y, m.A, m.ctx);
+  check(CVodeSetLinearSolver(m.mem, m.LS, m.A), "CVodeSetLinearSolver");
+  check(CVodeSetMaxNumSteps(m.mem, o.max_steps_per_call), "CVodeSetMaxNumSteps");
+  if (o.max_step > 0) check(CVodeSetMaxStep(m.mem, o.max_step), "CVodeSetMaxStep");
+  if (o.initial_step > 0) check(CVodeSetInitStep(m.mem, o.initial_step), "CVodeSetInitStep");
+  if (system.root_count() > 0) {
+    check(CVodeRootInit(m.mem, system.root_count(), &Impl::root), "CVodeRootInit");
+    m.roots.assign(static_cast<std::size_t>(system.root_count()), 0);
+  }
+}
+
+CvodeIntegrator::~CvodeIntegrator() = default;
+
+CvodeIntegrator::Status CvodeIntegrator::advance(double t_out, double& t, double* y) {
+  Impl& m = *impl_;
+  realtype tr = t;
+  const int flag = CVode(m.mem, t_out, m.y, &tr, CV_NORMAL);
+  t = tr;
+  const int n = impl_->sys.size();
+  for (int i = 0; i < n; ++i) y[i] = NV_Ith_S(m.y, i);
+  if (flag == CV_ROOT_RETURN) {
+    CVodeGetRootInfo(m.mem, m.roots.data());
+    return Status::Root;
+  }
+  if (flag < 0) {
+    if (m.error.empty()) m.error = "CVode returned flag " + std::to_string(flag);
+    return Status::Failed;
+  }
+  return Status::Reached;
+}
+
+const std::vector<int>& CvodeIntegrator::roots_found() const { return impl_->roots; }
+
+void CvodeIntegrator::reinitialize(double t, const double* y) {
+  Impl& m = *impl_;
+  for (int i = 0; i < impl_->sys.size(); ++i) NV_Ith_S(m.y, i) = y[i];
+  check(CVodeReInit(m.mem, t, m.y), "CVodeReInit");
+}
+
+CvodeStatistics CvodeIntegrator::statistics() const {
+  Impl& m = *impl_;
+  CvodeStatistics s;
+  CVodeGetNumSteps(m.mem, &s.steps);
+  CVodeGetNumRhsEvals(m.mem, &s.rhs_evaluations);
+  CVodeGetNumJacEvals(m.mem, &s.jacobian_evaluations);
+  CVodeGetNumErrTestFails(m.mem, &s.error_test_failures);
+  CVodeGetNumNonlinSolvIters(m.mem, &s.nonlinear_iterations);
+  CVodeGetNumNonlinSolvConvFails(m.mem, &s.nonlinear_failures);
+  CVodeGetNumGEvals(m.mem, &s.root_evaluations);
+  realtype h = 0;
+  CVodeGetLastStep(m.mem, &h);
+  s.last_step = h;
+  return s;
+}
+
+const std::string& CvodeIntegrator::last_error() const { return impl_->error; }
+
+}  // namespace antservo::simulation

@@ -1,0 +1,164 @@
+#include "simulation/simulate.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "simulation/cvode_integrator.hpp"
+
+namespace antservo::simulation {
+
+const char* to_string(Integrator i) {
+  switch (i) {
+    case Integrator::Cvode: return "cvode";
+    case Integrator::SimbodyRKM: return "simbody-rkm";
+    case Integrator::SimbodyCPodes: return "simbody-cpodes";
+  }
+  return "?";
+}
+
+Integrator parse_integrator(const std::string& s) {
+  if (s == "cvode") return Integrator::Cvode;
+  if (s == "simbody-rkm") return Integrator::SimbodyRKM;
+  if (s == "simbody-cpodes") return Integrator::SimbodyCPodes;
+  throw std::invalid_argument("unknown integrator '" + s + "' (expected cvode, simbody-rkm or simbody-cpodes)");
+}
+
+namespace {
+
+/// The Simbody system as y' = f(t, y) for CVODE.
+class MachineOde : public OdeSystem {
+ public:
+  explicit MachineOde(const multibody::AxisMachine& m) : m_(m), s_(m.initial_state()) {}
+  int size() const override { return s_.getNY(); }
+  int derivative(double t, const double* y, double* ydot) override {
+    load(t, y);
+    try {
+      m_.system().realize(s_, SimTK::Stage::Acceleration);
+    } catch (const std::exception&) {
+      return 1;  // let CVODE retry with a smaller step
+    }
+    const SimTK::Vector& yd = s_.getYDot();
+    for (int i = 0; i < yd.size(); ++i) ydot[i] = yd[i];
+    return 0;
+  }
+  int root_count() const override { return m_.root_count(); }
+  int roots(double t, const double* y, double* g) override {
+    load(t, y);
+    m_.roots(s_, g);
+    return 0;
+  }
+  SimTK::State& state() { return s_; }
+  void load(double t, const double* y) {
+    s_.updTime() = t;
+    SimTK::Vector& Y = s_.updY();
+    for (int i = 0; i < Y.size(); ++i) Y[i] = y[i];
+  }
+
+ private:
+  const multibody::AxisMachine& m_;
+  SimTK::State s_;
+};
+
+std::string describe_state(const multibody::MachineSample& s) {
+  std::ostringstream os;
+  os << "t = " << s.time << " s, tachometer " << s.tachometer << " rad/s, P_A " << s.P_A << " Pa, P_B " << s.P_B
+     << " Pa, valve " << s.valve_current << " A";
+  return os.str();
+}
+
+}  // namespace
+
+SimulationResult simulate(const multibody::AxisMachine& machine, const SimulationOptions& o,
+                          const std::function<void(const multibody::MachineSample&)>& on_sample,
+                          const std::function<void(double)>& on_progress) {
+  if (!(o.duration > 0.0) || !(o.output_interval > 0.0) || !(o.tolerance > 0.0))
+    throw std::invalid_argument("simulation needs positive duration, output interval and tolerance");
+  const auto wall0 = std::chrono::steady_clock::now();
+  SimulationResult res;
+  const long n_out = static_cast<long>(std::ceil(o.duration / o.output_interval - 1e-9));
+  auto out_time = [&](long k) { return std::min(o.duration, k * o.output_interval); };
+
+  if (o.integrator == Integrator::Cvode) {
+    MachineOde ode(machine);
+    const int n = ode.size();
+    std::vector<double> y(static_cast<std::size_t>(n));
+    const SimTK::Vector& Y0 = ode.state().getY();
+    for (int i = 0; i < n; ++i) y[static_cast<std::size_t>(i)] = Y0[i];
+    CvodeOptions co;
+    co.relative_tolerance = o.tolerance;
+    co.absolute_tolerance = machine.absolute_tolerances(o.tolerance / 1e-7);
+    co.max_step = o.output_interval;
+    CvodeIntegrator cv(ode, 0.0, y.data(), co);
+    double t = 0.0;
+    on_sample(machine.sample(ode.state()));
+    const int n_mesh = machine.root_count() - 1;
+    for (long k = 1; k <= n_out; ++k) {
+      const double target = out_time(k);
+      while (true) {
+        const auto status = cv.advance(target, t, y.data());
+        if (status == CvodeIntegrator::Status::Failed) {
+          ode.load(t, y.data());
+          res.end_time = t;
+          res.stop_reason = "CVODE failed at " + describe_state(machine.sample(ode.state())) + ": " + cv.last_error();
+          goto done;
+        }
+        if (status == CvodeIntegrator::Status::Reached) break;
+        // A contact change or saturation switch: count it, restart the multistep history.
+        ++res.stats.root_stops;
+        const auto& r = cv.roots_found();
+        for (int j = 0; j < n_mesh; ++j) {
+          if (r[static_cast<std::size_t>(j)] < 0) ++res.stats.backlash_openings;
+          if (r[static_cast<std::size_t>(j)] > 0) ++res.stats.backlash_closings;
+        }
+        if (r.back() > 0) ++res.stats.saturation_entries;
+        cv.reinitialize(t, y.data());
+        if (t >= target) break;
+      }
+      ode.load(t, y.data());
+      on_sample(machine.sample(ode.state()));
+      if (on_progress) on_progress(t / o.duration);
+    }
+    res.completed = true;
+    res.end_time = t;
+  done:
+    const CvodeStatistics st = cv.statistics();
+    res.stats.steps = st.steps;
+    res.stats.rhs_evaluations = st.rhs_evaluations;
+    res.stats.jacobian_evaluations = st.jacobian_evaluations;
+    res.stats.error_test_failures = st.error_test_failures;
+    res.stats.nonlinear_iterations = st.nonlinear_iterations;
+    res.stats.nonlinear_failures = st.nonlinear_failures;
+  } else {
+    SimTK::State s = machine.initial_state();
+    std::unique_ptr<SimTK::Integrator> integ;
+    if (o.integrator == Integrator::SimbodyRKM)
+      integ = std::make_unique<SimTK::RungeKuttaMersonIntegrator>(machine.system());
+    else
+      integ = std::make_unique<SimTK::CPodesIntegrator>(machine.system(), SimTK::CPodes::BDF, SimTK::CPodes::Newton);
+    integ->setAccuracy(o.tolerance);
+    integ->setMaximumStepSize(o.output_interval);
+    SimTK::TimeStepper ts(machine.system(), *integ);
+    ts.initialize(s);
+    on_sample(machine.sample(ts.getState()));
+    try {
+      for (long k = 1; k <= n_out; ++k) {
+        ts.stepTo(out_time(k));
+        on_sample(machine.sample(ts.getState()));
+        if (on_progress) on_progress(ts.getTime() / o.duration);
+      }
+      res.completed = true;
+    } catch (const std::exception& e) {
+      res.stop_reason = std::string("Simbody integrator failed at ") + describe_state(machine.sample(integ->getState())) + ": " + e.what();
+    }
+    res.end_time = ts.getTime();
+    res.stats.steps = integ->getNumStepsTaken();
+    res.stats.rhs_evaluations = integ->getNumRealizations();
+    res.stats.error_test_failures = integ->getNumErrorTestFailures();
+  }
+  res.stats.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return res;
+}
+
+}  // namespace antservo::simulation

@@ -1,0 +1,45 @@
+#pragma once
+// Time integration of an AxisMachine: SUNDIALS CVODE (BDF, Newton, dense) on the
+// whole Simbody state y = (q, u, z) through the system's derivative, with every
+// mesh contact change and valve saturation switch located as a root so no step
+// straddles one; or a Simbody integrator (Runge-Kutta-Merson, CPodes) as a
+// cross-check (no event location). Samples are handed out as they are computed,
+// so an interrupted or failed run keeps what it computed.
+#include <functional>
+#include <string>
+
+#include "multibody/axis_machine.hpp"
+
+namespace antservo::simulation {
+
+enum class Integrator { Cvode, SimbodyRKM, SimbodyCPodes };
+const char* to_string(Integrator i);
+Integrator parse_integrator(const std::string& s);  ///< "cvode", "simbody-rkm", "simbody-cpodes"
+
+struct SimulationOptions {
+  double duration = 1.0;         ///< s
+  double output_interval = 0.01; ///< s
+  double tolerance = 1e-7;       ///< relative; absolute tolerances scale with it
+  Integrator integrator = Integrator::Cvode;
+};
+
+struct SimulationStatistics {
+  long steps = 0, rhs_evaluations = 0, jacobian_evaluations = 0, error_test_failures = 0;
+  long nonlinear_iterations = 0, nonlinear_failures = 0, root_stops = 0;
+  int backlash_openings = 0, backlash_closings = 0;
+  int saturation_entries = 0;
+  double wall_seconds = 0.0;
+};
+
+struct SimulationResult {
+  bool completed = false;
+  double end_time = 0.0;
+  std::string stop_reason;  ///< empty when completed; else where and why it stopped
+  SimulationStatistics stats;
+};
+
+SimulationResult simulate(const multibody::AxisMachine& machine, const SimulationOptions& options,
+                          const std::function<void(const multibody::MachineSample&)>& on_sample,
+                          const std::function<void(double)>& on_progress = {});
+
+}  // namespace antservo::simulation
