@@ -11,7 +11,7 @@ namespace antservo::multibody {
 namespace {
 constexpr int kReducers = 4;
 constexpr std::array<int, 4> kCountertorqueSign = {+1, +1, -1, -1};
-enum Z { kPA = 0, kPB, kXM, kXM1, kCommandAngle, kHydraulicWork, kDissipated, kExternalWork, kZCount };
+enum Z { kPA = 0, kPB, kXM, kXM1, kCommandAngle, kHydraulicWork, kDissipated, kExternalWork, kThroughput, kZCount };
 }  // namespace
 
 struct AxisMachine::Impl {
@@ -193,11 +193,13 @@ class ControlGuts : public SimTK::Subsystem::Guts {
     zd[kCommandAngle] = m.in.position_command ? 0.0 : r;
     // Power bookkeeping.
     const double Th = hydraulics::motor_torque(m.V / kReducers, z[kPA], z[kPB]);
-    double hyd = 0.0, ext = m.wind(s) * m.u(m.bull, s), diss = 0.0;
+    const double wind_power = m.wind(s) * m.u(m.bull, s);
+    double hyd = 0.0, ext = wind_power, diss = 0.0, gross = std::abs(wind_power);
     for (int k = 0; k < kReducers; ++k) {
       const double w = m.u(m.reducers[k], s);
       hyd += Th * w;
       ext += kCountertorqueSign[k] * m.T_ct * w;
+      gross += std::abs(Th * w) + std::abs(m.T_ct * w);
       diss += (m.mesh_torque(k, s) - m.mesh_elastic(k, s)) * m.deflection_rate(k, s);
     }
     for (std::size_t j = 0; j < m.modes.size(); ++j) {
@@ -207,6 +209,7 @@ class ControlGuts : public SimTK::Subsystem::Guts {
     zd[kHydraulicWork] = hyd;
     zd[kDissipated] = diss;
     zd[kExternalWork] = ext;
+    zd[kThroughput] = gross + diss;
     return 0;
   }
 
@@ -339,6 +342,7 @@ MachineSample AxisMachine::sample(const SimTK::State& s) const {
   o.hydraulic_work = z[kHydraulicWork];
   o.dissipated = z[kDissipated];
   o.external_work = z[kExternalWork];
+  o.energy_throughput = z[kThroughput];
   return o;
 }
 
@@ -362,7 +366,8 @@ std::vector<double> AxisMachine::absolute_tolerances(double scale) const {
   for (int i = 0; i < nq; ++i) atol.push_back(1e-9 * scale);
   for (int i = 0; i < nu; ++i) atol.push_back(1e-8 * scale);
   const double energy = 1e-9 * scale;
-  const double zscale[kZCount] = {1.0 * scale, 1.0 * scale, 1e-6 * scale, 1e-6 * scale, 1e-9 * scale, energy, energy, energy};
+  const double zscale[kZCount] = {1.0 * scale, 1.0 * scale, 1e-6 * scale, 1e-6 * scale, 1e-9 * scale,
+                                  energy, energy, energy, energy};
   for (int i = 0; i < nz; ++i) atol.push_back(zscale[std::min(i, kZCount - 1)]);
   return atol;
 }

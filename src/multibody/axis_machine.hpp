@@ -85,6 +85,11 @@ struct MachineSample {
   double wind_torque = 0.0;      ///< N m at the bullgear (motor shaft)
   double kinetic = 0.0, potential = 0.0;    ///< J
   double hydraulic_work = 0.0, dissipated = 0.0, external_work = 0.0;  ///< J, integrated
+  double energy_throughput = 0.0;  ///< J: integral of |hydraulic| + |countertorque| + |wind| power + dissipation
+  /// (KE + PE) - (KE + PE)_0 - (hydraulic + external work - dissipation): zero but for integration error.
+  double energy_residual(const MachineSample& first) const {
+    return (kinetic + potential) - (first.kinetic + first.potential) - (hydraulic_work + external_work - dissipated);
+  }
 };
 
 class AxisMachine {

@@ -4,6 +4,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <cstdio>
 
 #include "linear/rate_loop_model.hpp"
 #include "model/model_loader.hpp"
@@ -76,4 +77,128 @@ TEST(AxisMachine, SmallRateStepMatchesTheLinearModel) {
     EXPECT_LT(err_t, 0.01 * peak_t) << name << " tachometer";
     EXPECT_LT(err_e, 0.01 * peak_e) << name << " encoder";
   }
+}
+
+namespace {
+
+struct SimRun {
+  simulation::SimulationResult result;
+  std::vector<multibody::MachineSample> samples;
+};
+
+SimRun run(const multibody::MachineParameters& p, multibody::MachineInputs in, double duration,
+        simulation::Integrator integ = simulation::Integrator::Cvode, double tol = 1e-7) {
+  const multibody::AxisMachine machine(p, std::move(in));
+  simulation::SimulationOptions so;
+  so.duration = duration;
+  so.output_interval = 0.01;
+  so.tolerance = tol;
+  so.integrator = integ;
+  SimRun r;
+  r.result = simulation::simulate(machine, so, [&](const multibody::MachineSample& s) { r.samples.push_back(s); });
+  return r;
+}
+
+multibody::MachineOptions backlash_options(double P_ct_psi) {
+  multibody::MachineOptions o;
+  o.linearized_orifice = false;
+  o.backlash = true;
+  o.clearance = 0.02;
+  o.countertorque_pressure = P_ct_psi * 6894.757293168361;
+  o.countertorque_displacement = 1.7e-6;
+  return o;
+}
+
+}  // namespace
+
+TEST(AxisMachine, EnergyBalanceWithBacklashAndSaturation) {
+  // Sqrt orifice, backlash, a wind step that opens meshes, and a rate step that saturates.
+  const auto params = multibody::machine_parameters(model::load_model("dsn70m-elevation"), {}, hydraulics::DriveDesign{},
+                                                    backlash_options(1000));
+  multibody::MachineInputs in;
+  in.rate_command = [](double t) { return t < 0.5 ? 0.0 : 200.0; };
+  in.wind_torque = [](double t) { return t < 1.0 ? 0.0 : 60.0; };
+  const SimRun r = run(params, in, 3.0);
+  ASSERT_TRUE(r.result.completed) << r.result.stop_reason;
+  const auto& first = r.samples.front();
+  const auto& last = r.samples.back();
+  ASSERT_GT(last.energy_throughput, 0.0);
+  double worst = 0.0;
+  for (const auto& s : r.samples) worst = std::max(worst, std::abs(s.energy_residual(first)));
+  EXPECT_LT(worst, 1e-6 * last.energy_throughput) << "throughput " << last.energy_throughput << " J";
+  EXPECT_GT(r.result.stats.saturation_entries, 0);
+  EXPECT_GT(r.result.stats.backlash_openings, 0);
+}
+
+TEST(AxisMachine, CvodeAndSimbodyIntegratorAgreeInOneProcess) {
+  // Both integrators in the same process: the SUNDIALS isolation trap.
+  const auto params = report_machine("dsn64m-elevation");
+  multibody::MachineInputs in;
+  in.rate_command = [](double t) { return 0.3 * std::sin(2.0 * t); };
+  const SimRun a = run(params, in, 2.0, simulation::Integrator::Cvode, 1e-9);
+  const SimRun b = run(params, in, 2.0, simulation::Integrator::SimbodyRKM, 1e-9);
+  ASSERT_TRUE(a.result.completed && b.result.completed) << a.result.stop_reason << b.result.stop_reason;
+  ASSERT_EQ(a.samples.size(), b.samples.size());
+  double peak = 0, err = 0;
+  for (std::size_t i = 0; i < a.samples.size(); ++i) {
+    peak = std::max(peak, std::abs(a.samples[i].tachometer));
+    err = std::max(err, std::abs(a.samples[i].tachometer - b.samples[i].tachometer));
+  }
+  EXPECT_LT(err, 1e-4 * peak);
+}
+
+TEST(AxisMachine, HalvingTheToleranceConverges) {
+  const auto params = multibody::machine_parameters(model::load_model("dsn70m-azimuth"), {}, hydraulics::DriveDesign{},
+                                                    backlash_options(1000));
+  multibody::MachineInputs in;
+  in.rate_command = [](double t) { return t < 0.2 ? 0.0 : 20.0; };
+  std::vector<double> errs;
+  const SimRun ref = run(params, in, 1.5, simulation::Integrator::Cvode, 1e-11);
+  for (double tol : {1e-5, 5e-6, 2.5e-6, 1.25e-6}) {
+    const SimRun r = run(params, in, 1.5, simulation::Integrator::Cvode, tol);
+    ASSERT_TRUE(r.result.completed) << r.result.stop_reason;
+    double e = 0;
+    for (std::size_t i = 0; i < r.samples.size(); ++i) e = std::max(e, std::abs(r.samples[i].encoder_angle - ref.samples[i].encoder_angle));
+    errs.push_back(e);
+    std::printf("tolerance %.3g: worst encoder-angle error %.3e rad\n", tol, e);
+  }
+  for (std::size_t i = 1; i < errs.size(); ++i) EXPECT_LT(errs[i], errs[i - 1]);
+}
+
+TEST(AxisMachine, SaturatedSlewIsLimitedAtTheValveFlow) {
+  auto o = backlash_options(1000);
+  const auto params = multibody::machine_parameters(model::load_model("dsn70m-elevation"), {}, hydraulics::DriveDesign{}, o);
+  multibody::MachineInputs in;
+  const double w_max = hydraulics::DriveDesign{}.max_motor_rate;  // the calibration's no-load flow / V
+  in.rate_command = [w_max](double) { return 3.0 * w_max; };
+  const SimRun r = run(params, in, 6.0);
+  ASSERT_TRUE(r.result.completed) << r.result.stop_reason;
+  const auto& last = r.samples.back();
+  EXPECT_TRUE(last.saturated);
+  // No load at constant speed: P_A ~ P_B, so the flow is K_v i_max sqrt((P_S - P_R)/2) = V w_max.
+  EXPECT_NEAR(last.tachometer, w_max, 0.02 * w_max);
+}
+
+TEST(AxisMachine, WindBelowCountertorqueOpensNoMeshAboveItOpens) {
+  const auto o = backlash_options(1000);
+  const auto params = multibody::machine_parameters(model::load_model("dsn70m-azimuth"), {}, hydraulics::DriveDesign{}, o);
+  const double T_ct = o.countertorque_pressure * o.countertorque_displacement;
+  auto openings = [&](double wind) {
+    multibody::MachineInputs in;
+    in.rate_command = [](double) { return 0.0; };
+    in.wind_torque = [wind](double t) { return wind * std::min(1.0, t); };
+    const SimRun r = run(params, in, 3.0);
+    EXPECT_TRUE(r.result.completed) << r.result.stop_reason;
+    return std::make_pair(r.result.stats.backlash_openings, r.samples.back().mesh_contact);
+  };
+  // Each reducer carries a quarter of the wind. A positive wind torque on the bullgear
+  // is held by negative mesh torque, so the two positive-preload meshes unload when
+  // the wind exceeds 4 T_ct, open, cross their backlash and take the load on the
+  // other flank; below 4 T_ct every mesh stays on its preloaded flank.
+  const auto below = openings(2.0 * T_ct);
+  EXPECT_EQ(below.first, 0);
+  EXPECT_EQ(below.second, (std::array<int, 4>{1, 1, -1, -1}));
+  const auto above = openings(6.0 * T_ct);
+  EXPECT_GE(above.first, 2);
+  EXPECT_EQ(above.second, (std::array<int, 4>{-1, -1, -1, -1}));
 }
