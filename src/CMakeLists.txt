@@ -52,6 +52,7 @@ find_package(Simbody REQUIRED)
 add_library(antservo_nonlinear STATIC
   multibody/axis_machine.cpp
   simulation/simulate.cpp
+  simulation/scenario.cpp
 )
 target_include_directories(antservo_nonlinear PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${Simbody_INCLUDE_DIR})
 target_link_libraries(antservo_nonlinear PUBLIC antservo_physics antservo_linear antservo_cvode ${Simbody_LIBRARIES})
@@ -67,5 +68,6 @@ add_executable(antservo
   cli/command_freqresp.cpp
   cli/command_diagram.cpp
   cli/command_validate.cpp
+  cli/command_simulate.cpp
 )
-target_link_libraries(antservo PRIVATE antservo_linear)
+target_link_libraries(antservo PRIVATE antservo_linear antservo_nonlinear)

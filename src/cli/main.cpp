@@ -17,7 +17,8 @@ const char* const kHelp =
     "  linear     state matrices, poles, zeros and transfer functions of one axis\n"
     "  freqresp   frequency response (CSV/JSON) and Bode plot\n"
     "  diagram    Graphviz DOT block diagram built from the state matrices\n"
-    "  validate   reproduce Table 6a-6c of the report\n\n"
+    "  validate   reproduce Table 6a-6c of the report\n"
+    "  simulate   nonlinear simulation of a scenario (config/scenarios/*.yaml)\n\n"
     "exit codes: 0 ok, 1 the command found a failure, 2 bad command line,\n"
     "            3 unusable input file (the message names file, line and key)\n";
 
@@ -43,6 +44,7 @@ int main(int argc, char** argv) {
     if (cmd == "freqresp") return run_freqresp(argc, argv);
     if (cmd == "diagram") return run_diagram(argc, argv);
     if (cmd == "validate") return run_validate(argc, argv);
+    if (cmd == "simulate") return run_simulate(argc, argv);
     std::cerr << "antservo: unknown command '" << cmd << "'\n\n" << kHelp;
     return kExitUsage;
   } catch (const UsageError& e) {

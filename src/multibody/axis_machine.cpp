@@ -59,12 +59,18 @@ struct AxisMachine::Impl {
     if (p.options.rate_limit > 0.0) r = std::clamp(r, -p.options.rate_limit, p.options.rate_limit);
     return r;
   }
+  /// The rate loop's input r: the commanded rate times the feedback network's DC gain
+  /// B(0) = feedback_zero/feedback_pole, so that a commanded rate is the steady rate
+  /// (the closed loop's DC gain is about 1/B(0) from r).
+  double loop_input(const SimTK::State& s) const {
+    return rate_command(s) * p.axis.rate_loop.feedback_zero / p.axis.rate_loop.feedback_pole;
+  }
   /// Valve current demand from the rate loop: omega_m^2 u = K_r (r - x3) + xM + xM+1, i = u V / K_q.
   double current_demand(const SimTK::State& s) const {
     const auto& ax = p.axis;
     const SimTK::Vector& zz = z(s);
     const double wm2 = ax.omega_m * ax.omega_m;
-    const double drive = ax.K_r * (rate_command(s) - tachometer(s)) + zz[kXM] + zz[kXM1];
+    const double drive = ax.K_r * (loop_input(s) - tachometer(s)) + zz[kXM] + zz[kXM1];
     return drive / wm2 * V / K_q;
   }
   hydraulics::PortFlows valve_flows(double current, double PA, double PB) const {
@@ -181,7 +187,7 @@ class ControlGuts : public SimTK::Subsystem::Guts {
     const auto& ax = m.p.axis;
     const SimTK::Vector& z = getZ(s);
     SimTK::Vector& zd = updZDot(s);
-    const double tach = m.tachometer(s), r = m.rate_command(s);
+    const double tach = m.tachometer(s), r = m.loop_input(s);
     const double i = m.current_demand(s);
     const hydraulics::PortFlows q = m.valve_flows(i, z[kPA], z[kPB]);
     const hydraulics::PressureRates pr = hydraulics::line_pressure_rates(m.line, m.V, q, tach, z[kPA], z[kPB]);
@@ -190,7 +196,7 @@ class ControlGuts : public SimTK::Subsystem::Guts {
     const auto& rl = ax.rate_loop;
     zd[kXM] = -ax.K_r * (rl.feedback_zero - rl.feedback_pole) * tach - rl.feedback_pole * z[kXM];
     zd[kXM1] = (rl.forward_zero - rl.forward_pole) * (ax.K_r * (r - tach) + z[kXM]) - rl.forward_pole * z[kXM1];
-    zd[kCommandAngle] = m.in.position_command ? 0.0 : r;
+    zd[kCommandAngle] = m.in.position_command ? 0.0 : m.rate_command(s);
     // Power bookkeeping.
     const double Th = hydraulics::motor_torque(m.V / kReducers, z[kPA], z[kPB]);
     const double wind_power = m.wind(s) * m.u(m.bull, s);

@@ -60,7 +60,9 @@ MachineParameters machine_parameters(const model::AxisModel& model, const linear
 
 /// Time functions supplied by a scenario, all at the motor shaft.
 struct MachineInputs {
-  std::function<double(double)> rate_command;      ///< rad/s (rate loop input), or
+  /// rad/s, the rate asked of the axis (the loop input is this times B(0), so that
+  /// the steady rate equals it), or
+  std::function<double(double)> rate_command;
   std::function<double(double)> position_command;  ///< rad (encoder angle), used when set
   std::function<double(double)> position_rate;     ///< rad/s, feed-forward of the position command
   std::function<double(double)> wind_torque;       ///< N m on the bullgear

@@ -25,6 +25,37 @@ std::string terminal_for(const std::string& path, int width, int height) {
   return os.str();
 }
 
+namespace {
+void run_gnuplot(const std::string& script, const std::string& path) {
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0)
+    throw PlotError("gnuplot is not installed (scripts/install-deps.sh installs gnuplot-nox); no plot written to " + path);
+  FILE* p = popen("gnuplot 1>&2", "w");
+  if (!p) throw PlotError("cannot start gnuplot");
+  std::fwrite(script.data(), 1, script.size(), p);
+  const int rc = pclose(p);
+  if (rc != 0) throw PlotError("gnuplot failed writing " + path + " (exit " + std::to_string(rc) + ")");
+}
+}  // namespace
+
+void write_timeseries_plot(const std::string& path, const std::string& title, const std::string& csv,
+                           const std::vector<Panel>& panels) {
+  std::ostringstream s;
+  s << terminal_for(path, 900, 260 * static_cast<int>(panels.size()) + 60) << "\nset output " << quote(path) << "\n"
+    << "set datafile separator ','\nset grid\nset key top right\nset lmargin 12\n"
+    << "set multiplot layout " << panels.size() << ",1 title " << quote(title) << "\n";
+  for (std::size_t i = 0; i < panels.size(); ++i) {
+    s << "set ylabel " << quote(panels[i].ylabel) << "\n";
+    s << (i + 1 == panels.size() ? "set xlabel 'time, s'\n" : "unset xlabel\n");
+    s << "plot ";
+    for (std::size_t k = 0; k < panels[i].columns.size(); ++k)
+      s << (k ? ", " : "") << quote(csv) << " using 1:" << panels[i].columns[k].first << " with lines lw 1.5 title "
+        << quote(panels[i].columns[k].second);
+    s << "\n";
+  }
+  s << "unset multiplot\nset output\n";
+  run_gnuplot(s.str(), path);
+}
+
 void write_bode_plot(const std::string& path, const std::string& title, const std::vector<BodeSeries>& series) {
   std::ostringstream s;
   s << terminal_for(path, 900, 700) << "\nset output " << quote(path) << "\n";
@@ -50,14 +81,7 @@ void write_bode_plot(const std::string& path, const std::string& title, const st
   plot(3);
   s << "unset multiplot\nset output\n";
 
-  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0)
-    throw PlotError("gnuplot is not installed (scripts/install-deps.sh installs gnuplot-nox); no plot written to " + path);
-  FILE* p = popen("gnuplot 1>&2", "w");
-  if (!p) throw PlotError("cannot start gnuplot");
-  const std::string text = s.str();
-  std::fwrite(text.data(), 1, text.size(), p);
-  const int rc = pclose(p);
-  if (rc != 0) throw PlotError("gnuplot failed writing " + path + " (exit " + std::to_string(rc) + ")");
+  run_gnuplot(s.str(), path);
 }
 
 }  // namespace antservo::report

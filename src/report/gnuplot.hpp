@@ -25,6 +25,15 @@ class PlotError : public std::runtime_error {
 /// extension, gnuplot failure).
 void write_bode_plot(const std::string& path, const std::string& title, const std::vector<BodeSeries>& series);
 
+/// One panel of a time-series plot: CSV columns (1-based) against column 1.
+struct Panel {
+  std::string ylabel;
+  std::vector<std::pair<int, std::string>> columns;  ///< column, legend
+};
+/// Stacked time-series panels from a CSV file with a header row.
+void write_timeseries_plot(const std::string& path, const std::string& title, const std::string& csv,
+                           const std::vector<Panel>& panels);
+
 /// The gnuplot "set terminal" line for a path ending .svg or .png.
 std::string terminal_for(const std::string& path, int width, int height);
 

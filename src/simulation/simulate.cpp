@@ -109,7 +109,10 @@ SimulationResult simulate(const multibody::AxisMachine& machine, const Simulatio
         ++res.stats.root_stops;
         const auto& r = cv.roots_found();
         for (int j = 0; j < n_mesh; ++j) {
-          if (r[static_cast<std::size_t>(j)] < 0) ++res.stats.backlash_openings;
+          if (r[static_cast<std::size_t>(j)] < 0) {
+            ++res.stats.backlash_openings;
+            if (res.stats.first_backlash_opening < 0) res.stats.first_backlash_opening = t;
+          }
           if (r[static_cast<std::size_t>(j)] > 0) ++res.stats.backlash_closings;
         }
         if (r.back() > 0) ++res.stats.saturation_entries;

@@ -28,6 +28,7 @@ struct SimulationStatistics {
   long nonlinear_iterations = 0, nonlinear_failures = 0, root_stops = 0;
   int backlash_openings = 0, backlash_closings = 0;
   int saturation_entries = 0;
+  double first_backlash_opening = -1.0;  ///< s; -1: none
   double wall_seconds = 0.0;
 };
 

@@ -63,7 +63,9 @@ TEST(AxisMachine, SmallRateStepMatchesTheLinearModel) {
     const auto res = simulation::simulate(machine, so, [&](const multibody::MachineSample& s) { samples.push_back(s); });
     ASSERT_TRUE(res.completed) << res.stop_reason;
     const auto ss = linear::build_closed_loop(params.axis);
-    const auto lin = linear_step(ss, r, so.output_interval, static_cast<int>(samples.size()) - 1);
+    // the machine's loop input is the commanded rate times B(0) = 7.1/81
+    const double B0 = params.axis.rate_loop.feedback_zero / params.axis.rate_loop.feedback_pole;
+    const auto lin = linear_step(ss, r * B0, so.output_interval, static_cast<int>(samples.size()) - 1);
     double peak_t = 0, peak_e = 0, err_t = 0, err_e = 0;
     for (std::size_t i = 0; i < samples.size(); ++i) {
       const double yt = ss.h(linear::Output::Tachometer).dot(lin[i]);

@@ -1,0 +1,213 @@
+// antservo simulate: the nonlinear machine over a scenario, written as it goes.
+#include <sys/stat.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include "cli/arguments.hpp"
+#include "cli/commands.hpp"
+#include "model/units.hpp"
+#include "report/gnuplot.hpp"
+#include "report/json_writer.hpp"
+#include "simulation/scenario.hpp"
+
+namespace antservo::cli {
+
+namespace {
+const char* const kHelp =
+    "usage: antservo simulate SCENARIO.yaml [--set KEY=VALUE]... [--out DIR]\n"
+    "                         [--integrator cvode|simbody-rkm|simbody-cpodes]\n\n"
+    "Runs the nonlinear machine (Simbody bodies, hydraulic and gear-mesh force elements,\n"
+    "integrated by SUNDIALS CVODE with event location, or by a Simbody integrator) over\n"
+    "a scenario (config/scenarios/*.yaml) and writes to DIR (default out/<scenario name>):\n"
+    "  timeseries.csv   time; commanded and measured rates (axis deg/s); encoder and\n"
+    "                   autocollimator position error (mdeg); P_A, P_B (psi); valve current\n"
+    "                   (mA) and saturation flag; mesh deflections (motor mrad), contact\n"
+    "                   states and torques; countertorques; wind; energy residual\n"
+    "  summary.json     peak and rms errors, settling time, peak pressure, time in\n"
+    "                   saturation, backlash openings, energy residual, integrator statistics\n"
+    "  rates.svg, errors.svg, hydraulics.svg, meshes.svg   gnuplot plots\n"
+    "The CSV is written as the run goes: a failed run keeps what it computed, and the\n"
+    "summary says where and why it stopped (exit 1).\n\n"
+    "options:\n"
+    "  --set KEY=VALUE      override a scenario key (dotted, VALUE as YAML)\n"
+    "  --out DIR            output folder\n"
+    "  --integrator I       override the scenario's integrator\n";
+
+void make_dirs(const std::string& dir) {
+  std::string cur;
+  for (std::size_t i = 0; i <= dir.size(); ++i) {
+    if (i == dir.size() || dir[i] == '/') {
+      if (!cur.empty()) mkdir(cur.c_str(), 0755);
+    }
+    if (i < dir.size()) cur += dir[i];
+  }
+}
+
+struct Summary {
+  double peak_enc = 0, sum2_enc = 0, peak_ac = 0, sum2_ac = 0;
+  double peak_pressure = 0, peak_load_pressure = 0, peak_current = 0;
+  double time_saturated = 0, settling_time = 0, max_rate_command = 0;
+  double last_time = 0, worst_residual = 0, throughput = 0;
+  long n = 0;
+  bool prev_saturated = false;
+};
+}  // namespace
+
+int run_simulate(int argc, char** argv) {
+  const Arguments args = parse(argc, argv, 2, {"--set", "--out", "--integrator"});
+  if (args.help) {
+    std::cout << kHelp;
+    return kExitOk;
+  }
+  if (args.positional.size() != 1) throw UsageError("expected one SCENARIO.yaml");
+  std::vector<input::Override> overrides;
+  for (const auto& s : args.all("--set")) {
+    try {
+      overrides.push_back(input::parse_override(s));
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(e.what());
+    }
+  }
+  simulation::Scenario sc = simulation::load_scenario(args.positional[0], overrides);
+  if (args.has("--integrator")) {
+    try {
+      sc.simulation.integrator = simulation::parse_integrator(args.get("--integrator", ""));
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--integrator: ") + e.what());
+    }
+  }
+  multibody::MachineParameters params;
+  try {
+    params = multibody::machine_parameters(sc.model, sc.lump, sc.drive, sc.machine);
+  } catch (const hydraulics::CalibrationError& e) {
+    throw input::InputError(sc.file, 0, "drive", std::string("calibration: ") + e.what());
+  }
+  const multibody::AxisMachine machine(params, sc.inputs());
+  const std::string dir = args.get("--out", "out/" + sc.name);
+  make_dirs(dir);
+  const std::string csv_path = dir + "/timeseries.csv";
+  std::ofstream csv(csv_path);
+  if (!csv) throw std::runtime_error("cannot write " + csv_path);
+  csv << "time_s,rate_command_deg_s,tachometer_deg_s,encoder_rate_deg_s,autocollimator_rate_deg_s,position_command_deg,"
+         "encoder_error_mdeg,autocollimator_error_mdeg,P_A_psi,P_B_psi,valve_current_mA,valve_saturated";
+  for (int k = 1; k <= 4; ++k) csv << ",mesh" << k << "_deflection_mrad";
+  for (int k = 1; k <= 4; ++k) csv << ",mesh" << k << "_contact";
+  for (int k = 1; k <= 4; ++k) csv << ",mesh" << k << "_torque_Nm";
+  for (int k = 1; k <= 4; ++k) csv << ",countertorque" << k << "_Nm";
+  csv << ",wind_torque_axis_Nm,energy_residual_J\n";
+
+  const double N = params.gear_ratio, to_deg = units::kRadToDeg / N, to_mdeg = units::kRadToMdeg / N;
+  const double psi = units::kPsiToPa;
+  Summary sum;
+  multibody::MachineSample first;
+  bool have_first = false;
+  const auto wall0 = std::chrono::steady_clock::now();
+  bool progress_shown = false;
+  auto on_sample = [&](const multibody::MachineSample& s) {
+    if (!have_first) {
+      first = s;
+      have_first = true;
+    }
+    const double enc_err = (s.position_command - s.encoder_angle) * to_mdeg;
+    const double ac_err = (s.position_command - s.autocollimator_angle) * to_mdeg;
+    const double residual = s.energy_residual(first);
+    csv << s.time << ',' << s.rate_command * to_deg << ',' << s.tachometer * to_deg << ',' << s.encoder_rate * to_deg << ','
+        << s.autocollimator_rate * to_deg << ',' << s.position_command * units::kRadToDeg / N << ',' << enc_err << ','
+        << ac_err << ',' << s.P_A / psi << ',' << s.P_B / psi << ',' << s.valve_current * 1e3 << ',' << (s.saturated ? 1 : 0);
+    for (double d : s.mesh_deflection) csv << ',' << d * 1e3;
+    for (int c : s.mesh_contact) csv << ',' << c;
+    for (double t : s.mesh_torque) csv << ',' << t;
+    for (double t : s.countertorque) csv << ',' << t;
+    csv << ',' << s.wind_torque * N << ',' << residual << '\n';
+    if (++sum.n % 100 == 0) csv.flush();
+    const double dt = s.time - sum.last_time;
+    if (sum.prev_saturated) sum.time_saturated += dt;
+    sum.prev_saturated = s.saturated;
+    sum.last_time = s.time;
+    sum.peak_enc = std::max(sum.peak_enc, std::abs(enc_err));
+    sum.peak_ac = std::max(sum.peak_ac, std::abs(ac_err));
+    sum.sum2_enc += enc_err * enc_err;
+    sum.sum2_ac += ac_err * ac_err;
+    sum.peak_pressure = std::max({sum.peak_pressure, s.P_A / psi, s.P_B / psi});
+    sum.peak_load_pressure = std::max(sum.peak_load_pressure, std::abs(s.P_A - s.P_B) / psi);
+    sum.peak_current = std::max(sum.peak_current, std::abs(s.valve_current));
+    sum.max_rate_command = std::max(sum.max_rate_command, std::abs(s.rate_command));
+    if (std::abs(s.encoder_rate - s.rate_command) > 0.02 * std::max(sum.max_rate_command, 1e-12)) sum.settling_time = s.time;
+    sum.worst_residual = std::max(sum.worst_residual, std::abs(residual));
+    sum.throughput = s.energy_throughput;
+  };
+  auto on_progress = [&](double f) {
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    if (wall < 1.0) return;
+    progress_shown = true;
+    const int w = 40, filled = static_cast<int>(f * w + 0.5);
+    std::fprintf(stderr, "\r[%s%s] %5.1f%%  t = %.2f s  %.1f s", std::string(filled, '#').c_str(),
+                 std::string(w - filled, ' ').c_str(), 100.0 * f, f * sc.simulation.duration, wall);
+  };
+  const simulation::SimulationResult res = simulation::simulate(machine, sc.simulation, on_sample, on_progress);
+  if (progress_shown) std::fprintf(stderr, "\n");
+  csv.flush();
+
+  const std::string json_path = dir + "/summary.json";
+  {
+    std::ofstream js(json_path);
+    report::JsonWriter w(js);
+    const double n = std::max<long>(sum.n, 1);
+    w.begin_object().field("scenario", sc.name).field("file", sc.file).field("model", sc.model.name);
+    w.field("integrator", simulation::to_string(sc.simulation.integrator)).field("completed", res.completed);
+    w.field("end_time_s", res.end_time).field("duration_s", sc.simulation.duration);
+    if (!res.completed) w.field("stop_reason", res.stop_reason);
+    w.field("units", "angles mdeg at the axis, pressure psi, current mA, energy J");
+    w.field("peak_encoder_error_mdeg", sum.peak_enc).field("rms_encoder_error_mdeg", std::sqrt(sum.sum2_enc / n));
+    w.field("peak_autocollimator_error_mdeg", sum.peak_ac).field("rms_autocollimator_error_mdeg", std::sqrt(sum.sum2_ac / n));
+    w.field("rate_settling_time_s", sum.settling_time);
+    w.field("peak_pressure_psi", sum.peak_pressure).field("peak_load_pressure_psi", sum.peak_load_pressure);
+    w.field("peak_valve_current_mA", sum.peak_current * 1e3);
+    w.field("valve_current_limit_mA", params.drive.valve.current_limit * 1e3);
+    w.field("time_in_saturation_s", sum.time_saturated);
+    w.field("saturation_entries", res.stats.saturation_entries);
+    w.field("backlash_openings", res.stats.backlash_openings).field("backlash_closings", res.stats.backlash_closings);
+    if (res.stats.first_backlash_opening >= 0) w.field("first_backlash_opening_s", res.stats.first_backlash_opening);
+    else w.key("first_backlash_opening_s").null();
+    w.field("stayed_linear", res.stats.saturation_entries == 0 && res.stats.backlash_openings == 0 && sum.time_saturated == 0.0);
+    w.field("energy_residual_J", sum.worst_residual).field("energy_throughput_J", sum.throughput);
+    w.field("energy_residual_relative", sum.throughput > 0 ? sum.worst_residual / sum.throughput : 0.0);
+    w.key("integrator_statistics").begin_object();
+    w.field("steps", res.stats.steps).field("rhs_evaluations", res.stats.rhs_evaluations);
+    w.field("jacobian_evaluations", res.stats.jacobian_evaluations).field("error_test_failures", res.stats.error_test_failures);
+    w.field("nonlinear_iterations", res.stats.nonlinear_iterations).field("nonlinear_failures", res.stats.nonlinear_failures);
+    w.field("event_stops", res.stats.root_stops).field("wall_time_s", res.stats.wall_seconds);
+    w.field("real_time_factor", res.stats.wall_seconds > 0 ? res.end_time / res.stats.wall_seconds : 0.0);
+    w.end_object();
+    w.end_object();
+  }
+  int rc = res.completed ? kExitOk : kExitFailure;
+  try {
+    const std::string title = sc.name + " (" + sc.model.name + ")";
+    report::write_timeseries_plot(dir + "/rates.svg", title, csv_path,
+                                  {{"rate, axis deg/s", {{2, "command"}, {3, "tachometer"}, {4, "encoder"}}}});
+    report::write_timeseries_plot(dir + "/errors.svg", title, csv_path,
+                                  {{"position error, mdeg", {{7, "encoder"}, {8, "autocollimator"}}}});
+    report::write_timeseries_plot(dir + "/hydraulics.svg", title, csv_path,
+                                  {{"pressure, psi", {{9, "P_A"}, {10, "P_B"}}}, {"valve current, mA", {{11, "current"}}}});
+    report::write_timeseries_plot(dir + "/meshes.svg", title, csv_path,
+                                  {{"mesh deflection, motor mrad", {{13, "mesh 1"}, {14, "mesh 2"}, {15, "mesh 3"}, {16, "mesh 4"}}},
+                                   {"mesh torque, N-m", {{21, "mesh 1"}, {22, "mesh 2"}, {23, "mesh 3"}, {24, "mesh 4"}}}});
+  } catch (const report::PlotError& e) {
+    std::cerr << "antservo simulate: " << e.what() << "\n";
+    rc = rc == kExitOk ? kExitFailure : rc;
+  }
+  std::printf("%s: %s at t = %.3f s (%s); peak encoder error %.4g mdeg, peak pressure %.0f psi, %.3f s in saturation, "
+              "%d backlash openings; %ld steps, %.3f s wall\n",
+              sc.name.c_str(), res.completed ? "completed" : "STOPPED", res.end_time, simulation::to_string(sc.simulation.integrator),
+              sum.peak_enc, sum.peak_pressure, sum.time_saturated, res.stats.backlash_openings, res.stats.steps, res.stats.wall_seconds);
+  if (!res.completed) std::fprintf(stderr, "antservo simulate: %s\n", res.stop_reason.c_str());
+  std::printf("written: %s, %s, plots in %s\n", csv_path.c_str(), json_path.c_str(), dir.c_str());
+  return rc;
+}
+
+}  // namespace antservo::cli

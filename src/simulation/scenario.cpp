@@ -1,0 +1,284 @@
+#include "simulation/scenario.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "model/model_loader.hpp"
+#include "model/units.hpp"
+
+namespace antservo::simulation {
+
+using input::Document;
+
+double Profile::operator()(double x) const {
+  if (kind == "none") return 0.0;
+  if (kind == "constant") return value;
+  if (kind == "step") return x < time ? 0.0 : value;
+  if (kind == "ramp") {
+    const double v = x < time ? 0.0 : rate * (x - time);
+    return max > 0.0 ? std::min(v, max) : v;
+  }
+  if (kind == "sine") return x < time ? mean : mean + amplitude * std::sin(2.0 * units::kPi * frequency * (x - time));
+  if (kind == "table") {
+    if (t.empty()) return 0.0;
+    if (x <= t.front()) return v.front();
+    if (x >= t.back()) return v.back();
+    const auto it = std::upper_bound(t.begin(), t.end(), x);
+    const std::size_t j = static_cast<std::size_t>(it - t.begin());
+    const double a = (x - t[j - 1]) / (t[j] - t[j - 1]);
+    return v[j - 1] + a * (v[j] - v[j - 1]);
+  }
+  if (kind == "slew") {
+    // Trapezoidal (or triangular) move of `distance` from rest at `time`.
+    const double d = std::abs(distance), sgn = distance < 0 ? -1.0 : 1.0;
+    double ta = max_rate / max_accel, da = 0.5 * max_accel * ta * ta, vpk = max_rate;
+    if (2 * da > d) {
+      ta = std::sqrt(d / max_accel);
+      da = 0.5 * d;
+      vpk = max_accel * ta;
+    }
+    const double tc = (d - 2 * da) / vpk;
+    const double s = x - time;
+    if (s <= 0) return 0.0;
+    if (s < ta) return sgn * 0.5 * max_accel * s * s;
+    if (s < ta + tc) return sgn * (da + vpk * (s - ta));
+    if (s < 2 * ta + tc) {
+      const double r = 2 * ta + tc - s;
+      return sgn * (d - 0.5 * max_accel * r * r);
+    }
+    return distance;
+  }
+  return 0.0;
+}
+
+double Profile::derivative(double x) const {
+  const double h = 1e-6;
+  if (kind == "slew" || kind == "table" || kind == "sine" || kind == "ramp") return ((*this)(x + h) - (*this)(x - h)) / (2 * h);
+  return 0.0;
+}
+
+multibody::MachineInputs Scenario::inputs() const {
+  const double N = model.gear_ratio;
+  const double deg = units::kPi / 180.0;
+  multibody::MachineInputs in;
+  const Profile c = command, w = wind;
+  if (position_command) {
+    in.position_command = [c, N, deg](double t) { return c(t) * deg * N; };
+    in.position_rate = [c, N, deg](double t) { return c.derivative(t) * deg * N; };
+  } else {
+    in.rate_command = [c, N, deg](double t) { return c(t) * deg * N; };
+  }
+  in.wind_torque = [w, N](double t) { return w(t) / N; };
+  return in;
+}
+
+namespace {
+
+Profile read_profile(const Document& doc, const YAML::Node& n, const std::string& path, bool position,
+                     const std::string& base_dir) {
+  doc.require_map(n, path);
+  Profile p;
+  YAML::Node kn = doc.required(n, path, "kind");
+  p.kind = doc.string(kn, path + ".kind");
+  auto num = [&](const char* key) { return doc.number(doc.required(n, path, key), path + "." + key); };
+  auto positive = [&](const char* key) {
+    YAML::Node v = doc.required(n, path, key);
+    const double x = doc.number(v, path + "." + key);
+    if (!(x > 0.0)) doc.fail(path + "." + key, v, "expected a positive number, got " + v.Scalar());
+    return x;
+  };
+  std::vector<std::string> keys{"kind"};
+  if (p.kind == "none") {
+  } else if (p.kind == "constant") {
+    p.value = num("value");
+    keys = {"kind", "value"};
+  } else if (p.kind == "step") {
+    p.time = num("time");
+    p.value = num("value");
+    keys = {"kind", "time", "value"};
+  } else if (p.kind == "ramp") {
+    p.time = num("time");
+    p.rate = num("rate");
+    if (n["max"].IsDefined()) p.max = num("max");
+    keys = {"kind", "time", "rate", "max"};
+  } else if (p.kind == "sine") {
+    p.amplitude = num("amplitude");
+    p.frequency = positive("frequency");
+    if (n["mean"].IsDefined()) p.mean = num("mean");
+    if (n["time"].IsDefined()) p.time = num("time");
+    keys = {"kind", "amplitude", "frequency", "mean", "time"};
+  } else if (p.kind == "slew" && position) {
+    p.time = num("time");
+    p.distance = num("distance");
+    p.max_rate = positive("max_rate");
+    p.max_accel = positive("max_accel");
+    keys = {"kind", "time", "distance", "max_rate", "max_accel"};
+  } else if (p.kind == "table") {
+    YAML::Node f = doc.required(n, path, "file");
+    std::string file = doc.string(f, path + ".file");
+    if (!file.empty() && file[0] != '/') file = base_dir + file;
+    std::ifstream in(file);
+    if (!in) doc.fail(path + ".file", f, "cannot open the CSV table '" + file + "'");
+    std::string line;
+    int ln = 0;
+    while (std::getline(in, line)) {
+      ++ln;
+      if (line.empty() || line[0] == '#') continue;
+      double a = 0, b = 0;
+      char comma = 0;
+      std::istringstream ls(line);
+      if (!(ls >> a >> comma >> b) || comma != ',') {
+        if (ln == 1) continue;  // header row
+        throw input::InputError(file, ln, "", "expected 'time_s,value' with two numbers, got '" + line + "'");
+      }
+      if (!p.t.empty() && !(a > p.t.back())) throw input::InputError(file, ln, "", "times must increase");
+      p.t.push_back(a);
+      p.v.push_back(b);
+    }
+    if (p.t.empty()) doc.fail(path + ".file", f, "the CSV table '" + file + "' has no rows");
+    keys = {"kind", "file"};
+  } else {
+    doc.fail(path + ".kind", kn, std::string("expected one of none, constant, step, ramp, sine, table") +
+                                     (position ? ", slew" : "") + ", got '" + p.kind + "'");
+  }
+  doc.reject_unknown_keys(n, path, keys);
+  return p;
+}
+
+}  // namespace
+
+Scenario load_scenario(const std::string& path, const std::vector<input::Override>& overrides) {
+  Document doc = Document::from_file(path, overrides);
+  const YAML::Node& root = doc.root();
+  doc.reject_unknown_keys(root, "", {"name", "model", "modes", "damping", "units", "machine", "drive", "command",
+                                     "wind", "duration", "output_interval", "tolerance", "integrator"});
+  Scenario s;
+  s.file = path;
+  const std::string base = path.find('/') == std::string::npos ? "" : path.substr(0, path.rfind('/') + 1);
+  s.name = doc.string(doc.required(root, "", "name"), "name");
+  {
+    YAML::Node u = doc.required(root, "", "units");
+    doc.require_map(u, "units");
+    doc.reject_unknown_keys(u, "units", {"angle", "rate", "torque", "pressure", "time"});
+    const std::pair<const char*, const char*> expected[] = {
+        {"angle", "deg"}, {"rate", "deg/s"}, {"torque", "N-m"}, {"pressure", "psi"}, {"time", "s"}};
+    for (const auto& [k, v] : expected) {
+      YAML::Node n = doc.required(u, "units", k);
+      if (doc.string(n, std::string("units.") + k) != v)
+        doc.fail(std::string("units.") + k, n, std::string("expected ") + v + " (axis units of scenario files), got '" + n.Scalar() + "'");
+    }
+  }
+  YAML::Node mn = doc.required(root, "", "model");
+  std::string model_path = doc.string(mn, "model");
+  std::ifstream probe(base + model_path);
+  if (!model_path.empty() && model_path[0] != '/' && probe) model_path = base + model_path;
+  model::LoadRequest req;
+  if (YAML::Node m = root["modes"]; m.IsDefined()) {
+    s.lump.modes = static_cast<int>(doc.integer(m, "modes"));
+    if (s.lump.modes < 1) doc.fail("modes", m, "expected at least 1 mode, got " + m.Scalar());
+    req.modes = s.lump.modes;
+  }
+  s.model = model::load_model(model_path, {}, req);
+  if (YAML::Node d = root["damping"]; d.IsDefined()) {
+    const double z = doc.number(d, "damping");
+    if (z < 0.0 || z >= 1.0) doc.fail("damping", d, "expected a damping ratio in [0, 1), got " + d.Scalar());
+    s.lump.damping = z;
+  }
+  const double psi = units::kPsiToPa, deg = units::kPi / 180.0, N = s.model.gear_ratio;
+  if (YAML::Node m = root["machine"]; m.IsDefined()) {
+    doc.require_map(m, "machine");
+    doc.reject_unknown_keys(m, "machine", {"orifice", "backlash", "clearance_motor_rad", "leakage", "contact_damping_ratio",
+                                           "countertorque_pressure", "countertorque_displacement", "position_gain", "rate_limit"});
+    auto& o = s.machine;
+    if (YAML::Node n = m["orifice"]; n.IsDefined()) {
+      const std::string v = doc.string(n, "machine.orifice");
+      if (v != "linearized" && v != "sqrt") doc.fail("machine.orifice", n, "expected linearized or sqrt, got '" + v + "'");
+      o.linearized_orifice = v == "linearized";
+    }
+    if (YAML::Node n = m["backlash"]; n.IsDefined()) o.backlash = doc.boolean(n, "machine.backlash");
+    if (YAML::Node n = m["leakage"]; n.IsDefined()) o.leakage = doc.boolean(n, "machine.leakage");
+    auto nonneg = [&](const char* key, double& out, double factor) {
+      if (YAML::Node n = m[key]; n.IsDefined()) {
+        const double v = doc.number(n, std::string("machine.") + key);
+        if (v < 0.0) doc.fail(std::string("machine.") + key, n, "expected a non-negative number, got " + n.Scalar());
+        out = v * factor;
+      }
+    };
+    nonneg("clearance_motor_rad", o.clearance, 1.0);
+    nonneg("contact_damping_ratio", o.contact_damping_ratio, 1.0);
+    nonneg("countertorque_pressure", o.countertorque_pressure, psi);
+    nonneg("countertorque_displacement", o.countertorque_displacement, 1.0);
+    nonneg("position_gain", o.position_gain, 1.0);
+    nonneg("rate_limit", o.rate_limit, deg * N);
+    if (o.backlash && !(o.clearance > 0.0))
+      doc.fail("machine.clearance_motor_rad", m, "backlash: true needs a positive clearance_motor_rad");
+  }
+  if (YAML::Node d = root["drive"]; d.IsDefined()) {
+    doc.require_map(d, "drive");
+    doc.reject_unknown_keys(d, "drive", {"supply_pressure", "return_pressure", "bulk_modulus", "displacement", "max_rate",
+                                         "rated_current", "operating_rate", "relief_pressure"});
+    auto pos = [&](const char* key, double& out, double factor) {
+      if (YAML::Node n = d[key]; n.IsDefined()) {
+        const double v = doc.number(n, std::string("drive.") + key);
+        if (!(v > 0.0)) doc.fail(std::string("drive.") + key, n, "expected a positive number, got " + n.Scalar());
+        out = v * factor;
+      }
+    };
+    auto& dd = s.drive;
+    pos("supply_pressure", dd.P_S, psi);
+    pos("return_pressure", dd.P_R, psi);
+    pos("bulk_modulus", dd.bulk_modulus, psi);
+    pos("displacement", dd.displacement, 1.0);
+    pos("max_rate", dd.max_motor_rate, deg * N);
+    pos("rated_current", dd.rated_current, 1.0);
+    pos("operating_rate", dd.operating_motor_rate, deg * N);
+    if (d["relief_pressure"].IsDefined()) {
+      pos("relief_pressure", dd.relief_pressure, psi);
+      dd.relief_conductance = 1e-9;  // m^3/s per Pa above the setting (a stiff relief)
+    }
+    if (!(dd.P_S > dd.P_R)) doc.fail("drive.supply_pressure", d, "supply pressure must exceed return pressure");
+  }
+  YAML::Node cn = doc.required(root, "", "command");
+  doc.require_map(cn, "command");
+  {
+    const std::string kind = cn["kind"].IsDefined() ? cn["kind"].Scalar() : "";
+    s.position_command = kind == "slew" || (kind == "table" && cn["position"].IsDefined());
+    YAML::Node c = cn;
+    if (cn["position"].IsDefined()) {
+      // {kind: table, position: true, file: ...}: a position table
+      s.position_command = doc.boolean(cn["position"], "command.position");
+      c = YAML::Clone(cn);
+      c.remove("position");
+    }
+    s.command = read_profile(doc, c, "command", s.position_command || kind == "slew", base);
+    if (s.position_command && !(s.machine.position_gain > 0.0))
+      doc.fail("machine.position_gain", root["machine"].IsDefined() ? root["machine"] : root,
+               "a position command needs machine.position_gain > 0 (1/s)");
+  }
+  if (YAML::Node w = root["wind"]; w.IsDefined()) s.wind = read_profile(doc, w, "wind", false, base);
+  {
+    YAML::Node d = doc.required(root, "", "duration");
+    s.simulation.duration = doc.number(d, "duration");
+    if (!(s.simulation.duration > 0.0)) doc.fail("duration", d, "expected a positive duration in s, got " + d.Scalar());
+  }
+  if (YAML::Node n = root["output_interval"]; n.IsDefined()) {
+    s.simulation.output_interval = doc.number(n, "output_interval");
+    if (!(s.simulation.output_interval > 0.0)) doc.fail("output_interval", n, "expected a positive interval in s");
+  }
+  if (YAML::Node n = root["tolerance"]; n.IsDefined()) {
+    s.simulation.tolerance = doc.number(n, "tolerance");
+    if (!(s.simulation.tolerance > 0.0 && s.simulation.tolerance < 1e-2)) doc.fail("tolerance", n, "expected a relative tolerance in (0, 1e-2)");
+  }
+  if (YAML::Node n = root["integrator"]; n.IsDefined()) {
+    try {
+      s.simulation.integrator = parse_integrator(doc.string(n, "integrator"));
+    } catch (const std::invalid_argument& e) {
+      doc.fail("integrator", n, e.what());
+    }
+  }
+  return s;
+}
+
+}  // namespace antservo::simulation

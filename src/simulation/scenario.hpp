@@ -1,0 +1,47 @@
+#pragma once
+// A simulation scenario (config/scenarios/*.yaml): the model file, the nonlinear
+// machine's options and drive design, the command and the wind torque in axis
+// units (deg, deg/s, deg/s^2, N-m at the axis, psi), duration and output options.
+// The loader rejects bad scenarios like the model loader (file, line, key, reason)
+// and converts everything to the motor-shaft SI quantities of the machine.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "hydraulics/calibration.hpp"
+#include "linear/lumped_axis.hpp"
+#include "model/axis_model.hpp"
+#include "model/yaml_util.hpp"
+#include "multibody/axis_machine.hpp"
+#include "simulation/simulate.hpp"
+
+namespace antservo::simulation {
+
+/// A scalar time function, piecewise from a few kinds (see scenario.cpp).
+struct Profile {
+  std::string kind = "none";  ///< none, constant, step, ramp, sine, table, slew
+  double time = 0.0, value = 0.0, rate = 0.0, max = 0.0, amplitude = 0.0, frequency = 0.0, mean = 0.0;
+  double distance = 0.0, max_rate = 0.0, max_accel = 0.0;  ///< slew
+  std::vector<double> t, v;  ///< table
+  double operator()(double t) const;  ///< value (axis units)
+  double derivative(double t) const;  ///< d/dt (slew: rate; others: 0 or analytic)
+};
+
+struct Scenario {
+  std::string file;
+  std::string name;
+  model::AxisModel model;
+  linear::LumpedAxisOptions lump;
+  hydraulics::DriveDesign drive;
+  multibody::MachineOptions machine;
+  bool position_command = false;  ///< command is a position (slew/table) through the position loop
+  Profile command;                ///< axis deg/s (rate) or deg (position)
+  Profile wind;                   ///< N-m at the axis
+  SimulationOptions simulation;
+  /// Time functions at the motor shaft for the machine.
+  multibody::MachineInputs inputs() const;
+};
+
+Scenario load_scenario(const std::string& path, const std::vector<input::Override>& overrides = {});
+
+}  // namespace antservo::simulation
