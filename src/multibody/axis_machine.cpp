@@ -35,8 +35,32 @@ struct AxisMachine::Impl {
       : p(params), in(std::move(inputs)), matter(system), forces(system) {}
 
   const SimTK::Vector& z(const SimTK::State& s) const { return s.getZ(control_index); }
-  double q(const SimTK::MobilizedBody& b, const SimTK::State& s) const { return b.getOneQ(s, 0); }
-  double u(const SimTK::MobilizedBody& b, const SimTK::State& s) const { return b.getOneU(s, 0); }
+  // Each pin's q and u index in the system's state, found once: MobilizedBody::getOneQ
+  // looks the matter subsystem up (dynamic_cast) on every call, and the root
+  // functions need no realization at all.
+  std::vector<int> q_index, u_index;  // by MobilizedBodyIndex, into the system's Y
+  std::vector<int> mobility_index;     // by MobilizedBodyIndex, into the matter's mobility forces
+  void index_states() {
+    const SimTK::State& s = system.getDefaultState();
+    const int nb = matter.getNumBodies();
+    q_index.assign(static_cast<std::size_t>(nb), -1);
+    u_index.assign(static_cast<std::size_t>(nb), -1);
+    mobility_index.assign(static_cast<std::size_t>(nb), -1);
+    const int q0 = s.getQStart(), u0 = s.getUStart();
+    for (SimTK::MobilizedBodyIndex b(1); b < nb; ++b) {
+      const SimTK::MobilizedBody& mb = matter.getMobilizedBody(b);
+      q_index[b] = q0 + mb.getFirstQIndex(s);
+      u_index[b] = u0 + mb.getFirstUIndex(s);
+      mobility_index[b] = mb.getFirstUIndex(s);
+    }
+  }
+  /// Adds a torque on body b's pin to the mobility forces (MobilizedBody::applyOneMobilityForce
+  /// without its per-call subsystem lookup).
+  void apply(const SimTK::MobilizedBody& b, double torque, SimTK::Vector& mobility) const {
+    mobility[mobility_index[b.getMobilizedBodyIndex()]] += torque;
+  }
+  double q(const SimTK::MobilizedBody& b, const SimTK::State& s) const { return s.getY()[q_index[b.getMobilizedBodyIndex()]]; }
+  double u(const SimTK::MobilizedBody& b, const SimTK::State& s) const { return s.getY()[u_index[b.getMobilizedBodyIndex()]]; }
   double housing_q(const SimTK::State& s) const { return has_alidade ? q(A1, s) : 0.0; }
   double housing_u(const SimTK::State& s) const { return has_alidade ? u(A1, s) : 0.0; }
 
@@ -105,24 +129,25 @@ namespace {
 /// (b may be null: ground): T = -K (q_a - q_b) - D (u_a - u_b) on a, +T on b.
 class RelativeSpring : public SimTK::Force::Custom::Implementation {
  public:
-  RelativeSpring(SimTK::MobilizedBody a, const SimTK::MobilizedBody* b, double K, double D)
-      : a_(a), has_b_(b != nullptr), K_(K), D_(D) {
+  RelativeSpring(const AxisMachine::Impl* m, SimTK::MobilizedBody a, const SimTK::MobilizedBody* b, double K, double D)
+      : m_(m), a_(a), has_b_(b != nullptr), K_(K), D_(D) {
     if (b) b_ = *b;
   }
   void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>&, SimTK::Vector_<SimTK::Vec3>&,
                  SimTK::Vector& mobility) const override {
-    const double dq = a_.getOneQ(s, 0) - (has_b_ ? b_.getOneQ(s, 0) : 0.0);
-    const double du = a_.getOneU(s, 0) - (has_b_ ? b_.getOneU(s, 0) : 0.0);
+    const double dq = m_->q(a_, s) - (has_b_ ? m_->q(b_, s) : 0.0);
+    const double du = m_->u(a_, s) - (has_b_ ? m_->u(b_, s) : 0.0);
     const double T = -K_ * dq - D_ * du;
-    a_.applyOneMobilityForce(s, 0, T, mobility);
-    if (has_b_) b_.applyOneMobilityForce(s, 0, -T, mobility);
+    m_->apply(a_, T, mobility);
+    if (has_b_) m_->apply(b_, -T, mobility);
   }
   SimTK::Real calcPotentialEnergy(const SimTK::State& s) const override {
-    const double dq = a_.getOneQ(s, 0) - (has_b_ ? b_.getOneQ(s, 0) : 0.0);
+    const double dq = m_->q(a_, s) - (has_b_ ? m_->q(b_, s) : 0.0);
     return 0.5 * K_ * dq * dq;
   }
 
  private:
+  const AxisMachine::Impl* m_;
   SimTK::MobilizedBody a_, b_;
   bool has_b_;
   double K_, D_;
@@ -137,9 +162,9 @@ class GearMeshForce : public SimTK::Force::Custom::Implementation {
                  SimTK::Vector& mobility) const override {
     for (int k = 0; k < kReducers; ++k) {
       const double T = m_->mesh_torque(k, s);
-      m_->reducers[k].applyOneMobilityForce(s, 0, -T, mobility);
-      if (m_->has_alidade) m_->A1.applyOneMobilityForce(s, 0, -T, mobility);
-      m_->bull.applyOneMobilityForce(s, 0, T, mobility);
+      m_->apply(m_->reducers[k], -T, mobility);
+      if (m_->has_alidade) m_->apply(m_->A1, -T, mobility);
+      m_->apply(m_->bull, T, mobility);
     }
   }
   SimTK::Real calcPotentialEnergy(const SimTK::State& s) const override {
@@ -163,8 +188,8 @@ class DriveForce : public SimTK::Force::Custom::Implementation {
     const SimTK::Vector& z = m_->z(s);
     const double Th = hydraulics::motor_torque(m_->V / kReducers, z[kPA], z[kPB]);
     for (int k = 0; k < kReducers; ++k)
-      m_->reducers[k].applyOneMobilityForce(s, 0, Th + kCountertorqueSign[k] * m_->T_ct, mobility);
-    m_->bull.applyOneMobilityForce(s, 0, m_->wind(s), mobility);
+      m_->apply(m_->reducers[k], Th + kCountertorqueSign[k] * m_->T_ct, mobility);
+    m_->apply(m_->bull, m_->wind(s), mobility);
   }
   SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0.0; }
 
@@ -271,14 +296,14 @@ AxisMachine::AxisMachine(const MachineParameters& params, MachineInputs inputs)
   m.bull = SimTK::MobilizedBody::Pin(m.matter.Ground(), X, rotor(ax.J_B), X);
   for (int i = 0; i < ax.modes; ++i) {
     m.modes.push_back(SimTK::MobilizedBody::Pin(m.matter.Ground(), X, rotor(ax.J[i]), X));
-    SimTK::Force::Custom(m.forces, new RelativeSpring(m.modes.back(), &m.bull, ax.K[i], ax.D[i]));
+    SimTK::Force::Custom(m.forces, new RelativeSpring(&m, m.modes.back(), &m.bull, ax.K[i], ax.D[i]));
   }
   if (ax.has_alidade) {
     m.has_alidade = true;
     m.A1 = SimTK::MobilizedBody::Pin(m.matter.Ground(), X, rotor(ax.J_A1), X);
     m.A2 = SimTK::MobilizedBody::Pin(m.matter.Ground(), X, rotor(ax.J_A2), X);
-    SimTK::Force::Custom(m.forces, new RelativeSpring(m.A1, &m.A2, ax.K_A1, 0.0));
-    SimTK::Force::Custom(m.forces, new RelativeSpring(m.A2, nullptr, ax.K_A2, 0.0));
+    SimTK::Force::Custom(m.forces, new RelativeSpring(&m, m.A1, &m.A2, ax.K_A1, 0.0));
+    SimTK::Force::Custom(m.forces, new RelativeSpring(&m, m.A2, nullptr, ax.K_A2, 0.0));
   }
   for (int k = 0; k < kReducers; ++k)
     m.reducers[k] = SimTK::MobilizedBody::Pin(m.matter.Ground(), X, rotor(ax.J_m / kReducers), X);
@@ -287,6 +312,8 @@ AxisMachine::AxisMachine(const MachineParameters& params, MachineInputs inputs)
   ControlSubsystem control(m.system, &m);
   m.control_index = control.getMySubsystemIndex();
   m.system.realizeTopology();
+  m.system.realizeModel(m.system.updDefaultState());
+  m.index_states();
 }
 
 AxisMachine::~AxisMachine() = default;
@@ -356,8 +383,7 @@ int AxisMachine::root_count() const { return (impl_->p.options.backlash ? kReduc
 
 void AxisMachine::roots(const SimTK::State& s, double* g) const {
   const Impl& m = *impl_;
-  m.system.realize(s, SimTK::Stage::Velocity);
-  int n = 0;
+  int n = 0;  // state variables only: no realization needed
   if (m.p.options.backlash)
     for (int k = 0; k < kReducers; ++k) g[n++] = drivetrain::mesh_contact_margin(m.mesh, m.deflection(k, s));
   g[n++] = std::abs(m.current_demand(s)) - m.p.drive.valve.current_limit;
