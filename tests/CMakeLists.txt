@@ -20,7 +20,10 @@ add_dependencies(antservo_tests antservo)
 add_executable(antservo_nonlinear_tests
   test_main.cpp
   simulation/test_axis_machine.cpp
+  simulation/test_scenario.cpp
 )
 target_link_libraries(antservo_nonlinear_tests PRIVATE antservo_nonlinear GTest::gtest)
+target_compile_definitions(antservo_nonlinear_tests PRIVATE
+  ANTSERVO_SOURCE_DIR="${CMAKE_SOURCE_DIR}" ANTSERVO_BINARY_DIR="${CMAKE_BINARY_DIR}")
 gtest_discover_tests(antservo_nonlinear_tests DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(antservo_tests DISCOVERY_TIMEOUT 60)

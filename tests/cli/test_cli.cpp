@@ -49,7 +49,7 @@ bool contains(const std::string& s, const std::string& part) { return s.find(par
 }  // namespace
 
 TEST(Cli, HelpForEveryCommand) {
-  for (const char* c : {"--help", "linear --help", "freqresp --help", "diagram --help", "validate --help"}) {
+  for (const char* c : {"--help", "linear --help", "freqresp --help", "diagram --help", "validate --help", "simulate --help"}) {
     const CliRun r = run(c);
     EXPECT_EQ(r.code, 0) << c;
     EXPECT_TRUE(contains(r.out, "usage")) << c;
@@ -187,4 +187,45 @@ TEST(Cli, ValidatePassesAndFailsOnBadData) {
   const CliRun bad = run("validate --quiet --data " + write_file("t6.yaml", text));
   EXPECT_EQ(bad.code, 1) << bad.out;
   EXPECT_TRUE(contains(bad.out, "FAIL dsn64m-azimuth")) << bad.out;
+}
+
+TEST(Cli, ShippedScenariosShowWhatTheirNamesSay) {
+  const std::string scen = std::string(ANTSERVO_SOURCE_DIR) + "/config/scenarios/";
+  auto summary = [&](const std::string& name) {
+    const std::string out = tmp_dir() + "/" + name;
+    const CliRun r = run("simulate " + scen + name + ".yaml --out " + out);
+    EXPECT_EQ(r.code, 0) << r.out;
+    std::ifstream in(out + "/summary.json");
+    const std::string text((std::istreambuf_iterator<char>(in)), {});
+    for (const char* f : {"timeseries.csv", "rates.svg", "errors.svg", "hydraulics.svg", "meshes.svg"})
+      EXPECT_TRUE(std::ifstream(out + "/" + f).good()) << name << " " << f;
+    return YAML::Load(text);
+  };
+  const YAML::Node step = summary("linear-rate-step-70m-elevation");
+  EXPECT_TRUE(step["completed"].as<bool>());
+  EXPECT_TRUE(step["stayed_linear"].as<bool>());
+  EXPECT_EQ(step["backlash_openings"].as<int>(), 0);
+  EXPECT_LT(step["energy_residual_relative"].as<double>(), 1e-6);
+  const YAML::Node slew = summary("slew-70m-elevation-saturating");
+  EXPECT_GT(slew["time_in_saturation_s"].as<double>(), 10.0);
+  EXPECT_FALSE(slew["stayed_linear"].as<bool>());
+  const YAML::Node lo = summary("wind-ramp-70m-azimuth-ct1000psi");
+  const YAML::Node hi = summary("wind-ramp-70m-azimuth-ct2000psi");
+  ASSERT_TRUE(lo["first_backlash_opening_s"].IsScalar());
+  ASSERT_TRUE(hi["first_backlash_opening_s"].IsScalar());
+  EXPECT_GT(lo["backlash_openings"].as<int>(), 0);
+  // Openings start when the wind passes 4 T_ct: at twice the pressure, later.
+  EXPECT_GT(hi["first_backlash_opening_s"].as<double>(), lo["first_backlash_opening_s"].as<double>() + 5.0);
+  // T_ct = P_ct V_ct; 4 T_ct N_r / (1.5e5 N-m/s) after the ramp starts at 1 s
+  const double T_ct = 1000 * 6894.757293168361 * 1.7e-6;
+  EXPECT_NEAR(lo["first_backlash_opening_s"].as<double>(), 1.0 + 4 * T_ct * 28700 / 1.5e5, 0.3);
+}
+
+TEST(Cli, SimulateBadScenarioExitsThree) {
+  const std::string bad = write_file("bad-scenario.yaml", "name: x\nmodel: dsn70m-azimuth\nwat: 1\n");
+  const CliRun r = run("simulate " + bad);
+  EXPECT_EQ(r.code, 3);
+  EXPECT_TRUE(contains(r.out, bad + ":3: key 'wat': unknown key")) << r.out;
+  EXPECT_EQ(run("simulate").code, 2);
+  EXPECT_EQ(run("simulate --help").code, 0);
 }

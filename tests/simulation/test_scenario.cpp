@@ -1,0 +1,119 @@
+// Scenario loader: the shipped scenarios load, every rejection names file, line, key.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "simulation/scenario.hpp"
+
+using antservo::input::InputError;
+using namespace antservo::simulation;
+
+namespace {
+
+std::string dir() { return std::string(ANTSERVO_SOURCE_DIR) + "/config/scenarios/"; }
+
+std::string read(const std::string& path) {
+  std::ifstream in(path);
+  return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
+std::string write(const std::string& text) {
+  // next to the shipped scenarios' models: relative model paths resolve the same way
+  const std::string path = std::string(ANTSERVO_BINARY_DIR) + "/bad-scenario.yaml";
+  std::ofstream(path) << text;
+  return path;
+}
+
+const std::string kGood =
+    "name: t\n"
+    "model: dsn70m-azimuth\n"
+    "units: {angle: deg, rate: deg/s, torque: N-m, pressure: psi, time: s}\n"
+    "machine:\n"
+    "  orifice: sqrt\n"
+    "  backlash: true\n"
+    "  clearance_motor_rad: 0.02\n"
+    "command: {kind: step, time: 0.5, value: 0.002}\n"
+    "duration: 2\n";
+
+InputError error_of(const std::string& text) {
+  try {
+    load_scenario(write(text));
+  } catch (const InputError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "expected an InputError for:\n" << text;
+  return InputError("", 0, "", "");
+}
+
+std::string replace(std::string t, const std::string& a, const std::string& b) {
+  t.replace(t.find(a), a.size(), b);
+  return t;
+}
+
+}  // namespace
+
+TEST(Scenario, ShippedScenariosLoad) {
+  for (const char* f : {"linear-rate-step-70m-elevation.yaml", "slew-70m-elevation-saturating.yaml",
+                        "wind-ramp-70m-azimuth-ct1000psi.yaml", "wind-ramp-70m-azimuth-ct2000psi.yaml"}) {
+    const Scenario s = load_scenario(dir() + f);
+    EXPECT_FALSE(s.name.empty()) << f;
+    EXPECT_GT(s.simulation.duration, 0.0);
+  }
+  const Scenario lo = load_scenario(dir() + "wind-ramp-70m-azimuth-ct1000psi.yaml");
+  const Scenario hi = load_scenario(dir() + "wind-ramp-70m-azimuth-ct2000psi.yaml");
+  EXPECT_NEAR(hi.machine.countertorque_pressure, 2.0 * lo.machine.countertorque_pressure, 1e-6);
+  EXPECT_NEAR(lo.machine.countertorque_pressure, 1000.0 * 6894.757293168361, 1e-6);  // psi in, Pa inside
+}
+
+TEST(Scenario, AxisUnitsAreConvertedToTheMotorShaft) {
+  const Scenario s = load_scenario(write(kGood + "wind: {kind: constant, value: 28700}\n"));
+  const auto in = s.inputs();
+  const double deg = 3.14159265358979323846 / 180.0;
+  EXPECT_NEAR(in.rate_command(1.0), 0.002 * deg * 28700.0, 1e-12);
+  EXPECT_EQ(in.rate_command(0.1), 0.0);
+  EXPECT_NEAR(in.wind_torque(0.0), 1.0, 1e-12);  // 28 700 N-m at the axis = 1 N-m at the motor shaft
+}
+
+TEST(Scenario, SlewProfileIsTrapezoidal) {
+  Profile p;
+  p.kind = "slew";
+  p.distance = 10.0;
+  p.max_rate = 0.25;
+  p.max_accel = 0.05;
+  EXPECT_NEAR(p(5.0), 0.5 * 0.05 * 25.0, 1e-12);  // accelerating
+  EXPECT_NEAR(p.derivative(20.0), 0.25, 1e-6);    // cruising
+  EXPECT_NEAR(p(1000.0), 10.0, 1e-12);
+  EXPECT_NEAR(p(45.0), 10.0, 1e-12);  // 5 s up, 35 s cruise, 5 s down
+}
+
+TEST(Scenario, RejectionsNameFileLineKey) {
+  struct Case { std::string text, key, part; int line; };
+  const std::vector<Case> cases = {
+      {kGood + "bogus: 1\n", "bogus", "unknown key", 10},
+      {replace(kGood, "duration: 2\n", ""), "duration", "missing key", 1},
+      {replace(kGood, "duration: 2", "duration: -2"), "duration", "positive", 9},
+      {replace(kGood, "pressure: psi", "pressure: bar"), "units.pressure", "expected psi", 3},
+      {replace(kGood, "orifice: sqrt", "orifice: round"), "machine.orifice", "linearized or sqrt", 5},
+      {replace(kGood, "backlash: true", "backlash: maybe"), "machine.backlash", "true or false", 6},
+      {replace(kGood, "  clearance_motor_rad: 0.02\n", ""), "machine.clearance_motor_rad", "positive clearance", 5},
+      {replace(kGood, "kind: step", "kind: staircase"), "command.kind", "expected one of", 8},
+      {replace(kGood, "kind: step, time: 0.5, value: 0.002", "kind: step, time: 0.5"), "command.value", "missing key", 8},
+      {replace(kGood, "kind: step, time: 0.5, value: 0.002", "kind: slew, time: 0, distance: 1, max_rate: 0.2, max_accel: 0.1"),
+       "machine.position_gain", "position_gain", 5},
+      {kGood + "wind: {kind: sine, amplitude: 1, frequency: 0}\n", "wind.frequency", "positive", 10},
+      {kGood + "integrator: euler\n", "integrator", "unknown integrator", 10},
+      {kGood + "modes: 9\n", "mode_frequencies", "more modes than the file lists", 0},
+      {kGood + "command2: {}\n", "command2", "unknown key", 10},
+  };
+  for (const auto& c : cases) {
+    const InputError e = error_of(c.text);
+    EXPECT_EQ(e.key(), c.key) << e.what();
+    EXPECT_NE(std::string(e.what()).find(c.part), std::string::npos) << e.what();
+    if (c.line > 0) EXPECT_EQ(e.line(), c.line) << e.what();
+  }
+  const InputError missing = error_of(replace(kGood, "model: dsn70m-azimuth", "model: nowhere.yaml"));
+  EXPECT_NE(std::string(missing.what()).find("nowhere.yaml"), std::string::npos);
+  const InputError table = error_of(replace(kGood, "kind: step, time: 0.5, value: 0.002", "kind: table, file: /nonexistent.csv"));
+  EXPECT_EQ(table.key(), "command.file");
+}
