@@ -140,9 +140,11 @@ int run_simulate(int argc, char** argv) {
     sum.worst_residual = std::max(sum.worst_residual, std::abs(residual));
     sum.throughput = s.energy_throughput;
   };
+  double last_shown = -1.0;
   auto on_progress = [&](double f) {
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-    if (wall < 1.0) return;
+    if (wall < 1.0 || (f < 1.0 && wall - last_shown < 0.2)) return;  // runs over a second, 5 updates a second
+    last_shown = wall;
     progress_shown = true;
     const int w = 40, filled = static_cast<int>(f * w + 0.5);
     std::fprintf(stderr, "\r[%s%s] %5.1f%%  t = %.2f s  %.1f s", std::string(filled, '#').c_str(),

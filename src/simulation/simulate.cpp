@@ -40,7 +40,15 @@ class MachineOde : public OdeSystem {
       return 1;  // let CVODE retry with a smaller step
     }
     const SimTK::Vector& yd = s_.getYDot();
-    for (int i = 0; i < yd.size(); ++i) ydot[i] = yd[i];
+    for (int i = 0; i < yd.size(); ++i) {
+      ydot[i] = yd[i];
+      if (!std::isfinite(yd[i])) {
+        // A non-finite derivative (a broken input, an overflow) cannot be cured by a
+        // smaller step: stop at once and say so.
+        problem_ = "the derivative of state " + std::to_string(i) + " is not finite at t = " + std::to_string(t) + " s";
+        return -1;
+      }
+    }
     return 0;
   }
   int root_count() const override { return m_.root_count(); }
@@ -50,6 +58,7 @@ class MachineOde : public OdeSystem {
     return 0;
   }
   SimTK::State& state() { return s_; }
+  const std::string& problem() const { return problem_; }
   void load(double t, const double* y) {
     s_.updTime() = t;
     SimTK::Vector& Y = s_.updY();
@@ -59,6 +68,7 @@ class MachineOde : public OdeSystem {
  private:
   const multibody::AxisMachine& m_;
   SimTK::State s_;
+  std::string problem_;
 };
 
 std::string describe_state(const multibody::MachineSample& s) {
@@ -101,7 +111,8 @@ SimulationResult simulate(const multibody::AxisMachine& machine, const Simulatio
         if (status == CvodeIntegrator::Status::Failed) {
           ode.load(t, y.data());
           res.end_time = t;
-          res.stop_reason = "CVODE failed at " + describe_state(machine.sample(ode.state())) + ": " + cv.last_error();
+          res.stop_reason = "CVODE failed at " + describe_state(machine.sample(ode.state())) + ": " +
+                            (ode.problem().empty() ? cv.last_error() : ode.problem() + " (" + cv.last_error() + ")");
           goto done;
         }
         if (status == CvodeIntegrator::Status::Reached) break;

@@ -204,3 +204,16 @@ TEST(AxisMachine, WindBelowCountertorqueOpensNoMeshAboveItOpens) {
   EXPECT_GE(above.first, 2);
   EXPECT_EQ(above.second, (std::array<int, 4>{-1, -1, -1, -1}));
 }
+
+TEST(AxisMachine, AFailedRunKeepsItsSamplesAndSaysWhereAndWhy) {
+  const auto params = report_machine("dsn64m-azimuth");
+  multibody::MachineInputs in;
+  in.rate_command = [](double t) { return t < 0.5 ? 0.1 : std::nan(""); };  // a broken command table
+  const SimRun r = run(params, in, 2.0);
+  EXPECT_FALSE(r.result.completed);
+  EXPECT_EQ(r.result.stop_reason.rfind("CVODE failed at t = 0.", 0), 0u) << r.result.stop_reason;
+  EXPECT_NE(r.result.stop_reason.find("is not finite at t = 0.5"), std::string::npos) << r.result.stop_reason;
+  EXPECT_NEAR(r.result.end_time, 0.5, 0.011);
+  ASSERT_GE(r.samples.size(), 50u);  // what it computed before the failure
+  EXPECT_NEAR(r.samples.back().time, 0.5, 0.011);
+}
