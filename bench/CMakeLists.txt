@@ -1,2 +1,6 @@
 add_executable(bench_frequency_response bench_frequency_response.cpp)
 target_link_libraries(bench_frequency_response PRIVATE antservo_linear benchmark::benchmark)
+
+add_executable(bench_simulation bench_simulation.cpp)
+target_link_libraries(bench_simulation PRIVATE antservo_nonlinear)
+target_compile_definitions(bench_simulation PRIVATE ANTSERVO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

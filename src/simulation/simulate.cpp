@@ -127,7 +127,7 @@ SimulationResult simulate(const multibody::AxisMachine& machine, const Simulatio
           if (r[static_cast<std::size_t>(j)] > 0) ++res.stats.backlash_closings;
         }
         if (r.back() > 0) ++res.stats.saturation_entries;
-        cv.reinitialize(t, y.data());
+        if (o.restart_at_events) cv.reinitialize(t, y.data());
         if (t >= target) break;
       }
       ode.load(t, y.data());

@@ -21,6 +21,10 @@ struct SimulationOptions {
   double output_interval = 0.01; ///< s
   double tolerance = 1e-7;       ///< relative; absolute tolerances scale with it
   Integrator integrator = Integrator::Cvode;
+  /// Restart CVODE's multistep history at every located event. The machine's events
+  /// are kinks (mesh torque and valve flow are continuous, their slopes jump), so
+  /// continuing through them is accurate; a restart costs a run of small steps.
+  bool restart_at_events = true;
 };
 
 struct SimulationStatistics {
