@@ -11,7 +11,7 @@ namespace antservo::multibody {
 namespace {
 constexpr int kReducers = 4;
 constexpr std::array<int, 4> kCountertorqueSign = {+1, +1, -1, -1};
-enum Z { kPA = 0, kPB, kXM, kXM1, kCommandAngle, kHydraulicWork, kDissipated, kExternalWork, kThroughput, kZCount };
+enum Z { kPA = 0, kPB, kXM, kXM1, kCommandAngle, kHydraulicWork, kDissipated, kExternalWork, kThroughput, kValve, kZCount };
 }  // namespace
 
 struct AxisMachine::Impl {
@@ -96,6 +96,19 @@ struct AxisMachine::Impl {
     const double wm2 = ax.omega_m * ax.omega_m;
     const double drive = ax.K_r * (loop_input(s) - tachometer(s)) + zz[kXM] + zz[kXM1];
     return drive / wm2 * V / K_q;
+  }
+  /// The current the valve acts on: the limited demand, or the spool state of a
+  /// first-order valve when a bandwidth is set.
+  double valve_current(const SimTK::State& s) const {
+    if (p.options.valve_bandwidth_hz > 0.0) return z(s)[kValve];
+    return hydraulics::limit_current(current_demand(s), p.drive.valve.current_limit);
+  }
+  /// Countertorque on reducer k: +-P_ct V_ct, or the torque-bias profile of the drive's load share.
+  double countertorque(int k, const SimTK::State& s) const {
+    if (!p.options.torque_bias) return kCountertorqueSign[k] * T_ct;
+    const SimTK::Vector& zz = z(s);
+    const double share = hydraulics::motor_torque(V / kReducers, zz[kPA], zz[kPB]);
+    return kCountertorqueSign[k] * drivetrain::torque_bias(p.options.torque_bias_profile, share);
   }
   hydraulics::PortFlows valve_flows(double current, double PA, double PB) const {
     const double i = hydraulics::limit_current(current, p.drive.valve.current_limit);
@@ -188,7 +201,7 @@ class DriveForce : public SimTK::Force::Custom::Implementation {
     const SimTK::Vector& z = m_->z(s);
     const double Th = hydraulics::motor_torque(m_->V / kReducers, z[kPA], z[kPB]);
     for (int k = 0; k < kReducers; ++k)
-      m_->apply(m_->reducers[k], Th + kCountertorqueSign[k] * m_->T_ct, mobility);
+      m_->apply(m_->reducers[k], Th + m_->countertorque(k, s), mobility);
     m_->apply(m_->bull, m_->wind(s), mobility);
   }
   SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0.0; }
@@ -213,8 +226,10 @@ class ControlGuts : public SimTK::Subsystem::Guts {
     const SimTK::Vector& z = getZ(s);
     SimTK::Vector& zd = updZDot(s);
     const double tach = m.tachometer(s), r = m.loop_input(s);
-    const double i = m.current_demand(s);
+    const double i = m.valve_current(s);
     const hydraulics::PortFlows q = m.valve_flows(i, z[kPA], z[kPB]);
+    const double wv = 2.0 * SimTK::Pi * m.p.options.valve_bandwidth_hz;
+    zd[kValve] = wv > 0.0 ? wv * (hydraulics::limit_current(m.current_demand(s), m.p.drive.valve.current_limit) - z[kValve]) : 0.0;
     const hydraulics::PressureRates pr = hydraulics::line_pressure_rates(m.line, m.V, q, tach, z[kPA], z[kPB]);
     zd[kPA] = pr.dP_A;
     zd[kPB] = pr.dP_B;
@@ -229,8 +244,9 @@ class ControlGuts : public SimTK::Subsystem::Guts {
     for (int k = 0; k < kReducers; ++k) {
       const double w = m.u(m.reducers[k], s);
       hyd += Th * w;
-      ext += kCountertorqueSign[k] * m.T_ct * w;
-      gross += std::abs(Th * w) + std::abs(m.T_ct * w);
+      const double Tc = m.countertorque(k, s);
+      ext += Tc * w;
+      gross += std::abs(Th * w) + std::abs(Tc * w);
       diss += (m.mesh_torque(k, s) - m.mesh_elastic(k, s)) * m.deflection_rate(k, s);
     }
     for (std::size_t j = 0; j < m.modes.size(); ++j) {
@@ -325,9 +341,10 @@ const MachineParameters& AxisMachine::parameters() const { return impl_->p; }
 SimTK::State AxisMachine::initial_state() const {
   const Impl& m = *impl_;
   SimTK::State s = m.system.getDefaultState();
-  // Preloaded equilibrium: each mesh carries its countertorque.
+  // Preloaded equilibrium: each mesh carries its countertorque (at zero load).
+  const double T0 = m.p.options.torque_bias ? drivetrain::torque_bias(m.p.options.torque_bias_profile, 0.0) : m.T_ct;
   for (int k = 0; k < kReducers; ++k) {
-    const double T = kCountertorqueSign[k] * m.T_ct;
+    const double T = kCountertorqueSign[k] * T0;
     double x = T / m.mesh.stiffness;
     if (m.p.options.backlash && T != 0.0) x += std::copysign(0.5 * m.mesh.clearance, T);
     m.reducers[k].setOneQ(s, 0, x);
@@ -360,14 +377,14 @@ MachineSample AxisMachine::sample(const SimTK::State& s) const {
   o.P_A = z[kPA];
   o.P_B = z[kPB];
   o.valve_current_demand = m.current_demand(s);
-  o.valve_current = hydraulics::limit_current(o.valve_current_demand, m.p.drive.valve.current_limit);
+  o.valve_current = m.valve_current(s);
   o.saturated = std::abs(o.valve_current_demand) > m.p.drive.valve.current_limit;
   for (int k = 0; k < kReducers; ++k) {
     o.mesh_deflection[k] = m.deflection(k, s);
     o.mesh_contact[k] = m.p.options.backlash ? static_cast<int>(drivetrain::mesh_contact(m.mesh, o.mesh_deflection[k]))
                                              : (o.mesh_deflection[k] >= 0 ? 1 : -1);
     o.mesh_torque[k] = m.mesh_torque(k, s);
-    o.countertorque[k] = kCountertorqueSign[k] * m.T_ct;
+    o.countertorque[k] = m.countertorque(k, s);
   }
   o.wind_torque = m.wind(s);
   o.kinetic = m.system.calcKineticEnergy(s);
@@ -399,7 +416,7 @@ std::vector<double> AxisMachine::absolute_tolerances(double scale) const {
   for (int i = 0; i < nu; ++i) atol.push_back(1e-8 * scale);
   const double energy = 1e-9 * scale;
   const double zscale[kZCount] = {1.0 * scale, 1.0 * scale, 1e-6 * scale, 1e-6 * scale, 1e-9 * scale,
-                                  energy, energy, energy, energy};
+                                  energy, energy, energy, energy, 1e-9 * scale};
   for (int i = 0; i < nz; ++i) atol.push_back(zscale[std::min(i, kZCount - 1)]);
   return atol;
 }

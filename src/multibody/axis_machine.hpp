@@ -41,6 +41,9 @@ struct MachineOptions {
   double contact_damping_ratio = 0.02;  ///< mesh contact damping as a ratio of 2 sqrt(k J_m/4)
   double countertorque_pressure = 0.0;  ///< P_ct, Pa
   double countertorque_displacement = 0.0;  ///< V_ct of each countertorque motor, m^3/rad
+  double valve_bandwidth_hz = 0.0;  ///< first-order valve (spool) bandwidth, Hz; 0: ideal valve (report; it quotes 50 Hz)
+  bool torque_bias = false;         ///< countertorque follows the drive load (drivetrain::torque_bias) instead of P_ct V_ct
+  drivetrain::TorqueBiasProfile torque_bias_profile;  ///< per reducer, N m at the motor shaft
   double position_gain = 0.0;       ///< position loop K_p, 1/s (0: rate command only)
   double rate_limit = 0.0;          ///< |rate command| limit, motor rad/s (0: none)
 };

@@ -190,7 +190,8 @@ Scenario load_scenario(const std::string& path, const std::vector<input::Overrid
   if (YAML::Node m = root["machine"]; m.IsDefined()) {
     doc.require_map(m, "machine");
     doc.reject_unknown_keys(m, "machine", {"orifice", "backlash", "clearance_motor_rad", "leakage", "contact_damping_ratio",
-                                           "countertorque_pressure", "countertorque_displacement", "position_gain", "rate_limit"});
+                                           "countertorque_pressure", "countertorque_displacement", "position_gain", "rate_limit",
+                                           "valve_bandwidth_hz", "torque_bias"});
     auto& o = s.machine;
     if (YAML::Node n = m["orifice"]; n.IsDefined()) {
       const std::string v = doc.string(n, "machine.orifice");
@@ -212,6 +213,22 @@ Scenario load_scenario(const std::string& path, const std::vector<input::Overrid
     nonneg("countertorque_displacement", o.countertorque_displacement, 1.0);
     nonneg("position_gain", o.position_gain, 1.0);
     nonneg("rate_limit", o.rate_limit, deg * N);
+    nonneg("valve_bandwidth_hz", o.valve_bandwidth_hz, 1.0);
+    if (YAML::Node tb = m["torque_bias"]; tb.IsDefined()) {
+      // {min_motor_Nm, gain, max_motor_Nm}: per reducer, at the motor shaft
+      doc.require_map(tb, "machine.torque_bias");
+      doc.reject_unknown_keys(tb, "machine.torque_bias", {"min_motor_Nm", "gain", "max_motor_Nm"});
+      auto get = [&](const char* key) {
+        YAML::Node n = doc.required(tb, "machine.torque_bias", key);
+        const double v = doc.number(n, std::string("machine.torque_bias.") + key);
+        if (v < 0.0) doc.fail(std::string("machine.torque_bias.") + key, n, "expected a non-negative number, got " + n.Scalar());
+        return v;
+      };
+      o.torque_bias = true;
+      o.torque_bias_profile = {get("min_motor_Nm"), get("gain"), get("max_motor_Nm")};
+      if (o.torque_bias_profile.T_max < o.torque_bias_profile.T_min)
+        doc.fail("machine.torque_bias.max_motor_Nm", tb["max_motor_Nm"], "expected max_motor_Nm >= min_motor_Nm");
+    }
     if (o.backlash && !(o.clearance > 0.0))
       doc.fail("machine.clearance_motor_rad", m, "backlash: true needs a positive clearance_motor_rad");
   }

@@ -217,3 +217,45 @@ TEST(AxisMachine, AFailedRunKeepsItsSamplesAndSaysWhereAndWhy) {
   ASSERT_GE(r.samples.size(), 50u);  // what it computed before the failure
   EXPECT_NEAR(r.samples.back().time, 0.5, 0.011);
 }
+
+TEST(AxisMachine, ValveBandwidthOptionApproachesTheIdealValve) {
+  auto run_with = [](double hz) {
+    multibody::MachineOptions o;
+    o.valve_bandwidth_hz = hz;
+    const auto params = report_machine("dsn70m-elevation", o);
+    multibody::MachineInputs in;
+    in.rate_command = [](double t) { return t < 0.1 ? 0.0 : 0.5; };
+    return run(params, in, 2.0, simulation::Integrator::Cvode, 1e-9);
+  };
+  const SimRun ideal = run_with(0.0), fast = run_with(5000.0), report = run_with(50.0);
+  ASSERT_TRUE(ideal.result.completed && fast.result.completed && report.result.completed);
+  double peak = 0, d_fast = 0, d_50 = 0;
+  for (std::size_t i = 0; i < ideal.samples.size(); ++i) {
+    peak = std::max(peak, std::abs(ideal.samples[i].tachometer));
+    d_fast = std::max(d_fast, std::abs(fast.samples[i].tachometer - ideal.samples[i].tachometer));
+    d_50 = std::max(d_50, std::abs(report.samples[i].tachometer - ideal.samples[i].tachometer));
+  }
+  // a first-order lag of time constant tau shifts the response by about tau: 1/(2 pi 5000) s is negligible
+  EXPECT_LT(d_fast, 2e-3 * peak);
+  EXPECT_GT(d_50, 10.0 * d_fast);  // the report's 50 Hz valve is visible, and measurable
+  EXPECT_LT(d_50, 0.2 * peak);
+}
+
+TEST(AxisMachine, TorqueBiasProfileKeepsTheMeshesPreloadedUnderLoad) {
+  auto o = backlash_options(1000);
+  const double T_ct = o.countertorque_pressure * o.countertorque_displacement;
+  const auto fixed = multibody::machine_parameters(model::load_model("dsn70m-azimuth"), {}, hydraulics::DriveDesign{}, o);
+  o.torque_bias = true;
+  o.torque_bias_profile = {T_ct, 1.5, 20.0 * T_ct};  // bias 1.5 times each reducer's load share
+  const auto biased = multibody::machine_parameters(model::load_model("dsn70m-azimuth"), {}, hydraulics::DriveDesign{}, o);
+  multibody::MachineInputs in;
+  in.rate_command = [](double) { return 0.0; };
+  in.wind_torque = [T_ct](double t) { return 6.0 * T_ct * std::min(1.0, t); };
+  const SimRun a = run(fixed, in, 3.0), b = run(biased, in, 3.0);
+  ASSERT_TRUE(a.result.completed && b.result.completed) << a.result.stop_reason << b.result.stop_reason;
+  EXPECT_GE(a.result.stats.backlash_openings, 2);
+  EXPECT_EQ(b.result.stats.backlash_openings, 0);
+  EXPECT_EQ(b.samples.back().mesh_contact, (std::array<int, 4>{1, 1, -1, -1}));
+  // energy still balances with a load-dependent countertorque
+  EXPECT_LT(std::abs(b.samples.back().energy_residual(b.samples.front())), 1e-6 * b.samples.back().energy_throughput);
+}
