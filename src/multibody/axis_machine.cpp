@@ -396,7 +396,9 @@ MachineSample AxisMachine::sample(const SimTK::State& s) const {
   return o;
 }
 
-int AxisMachine::root_count() const { return (impl_->p.options.backlash ? kReducers : 0) + 1; }
+int AxisMachine::root_count() const {
+  return (impl_->p.options.backlash ? kReducers : 0) + 1 + (impl_->line.relief_pressure > 0.0 ? 2 : 0);
+}
 
 void AxisMachine::roots(const SimTK::State& s, double* g) const {
   const Impl& m = *impl_;
@@ -404,6 +406,10 @@ void AxisMachine::roots(const SimTK::State& s, double* g) const {
   if (m.p.options.backlash)
     for (int k = 0; k < kReducers; ++k) g[n++] = drivetrain::mesh_contact_margin(m.mesh, m.deflection(k, s));
   g[n++] = std::abs(m.current_demand(s)) - m.p.drive.valve.current_limit;
+  if (m.line.relief_pressure > 0.0) {  // relief valves opening or closing
+    g[n++] = m.z(s)[kPA] - m.line.relief_pressure;
+    g[n++] = m.z(s)[kPB] - m.line.relief_pressure;
+  }
 }
 
 std::vector<double> AxisMachine::absolute_tolerances(double scale) const {

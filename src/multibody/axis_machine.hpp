@@ -108,8 +108,9 @@ class AxisMachine {
   SimTK::State initial_state() const;
   /// Realizes `s` to Acceleration and reads the signals.
   MachineSample sample(const SimTK::State& s) const;
-  /// Root functions for event location: mesh contact margins (4, when backlash is on)
-  /// and the valve saturation margin |i| - limit.
+  /// Root functions for event location, in this order: mesh contact margins (4, when
+  /// backlash is on), the valve saturation margin |i| - limit, and the relief margins
+  /// P_A - P_relief, P_B - P_relief (when a relief valve is set).
   int root_count() const;
   void roots(const SimTK::State& s, double* g) const;
   /// Absolute tolerances per Y entry (q, u, z), scaled to each state's size.

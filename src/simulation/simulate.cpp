@@ -103,7 +103,7 @@ SimulationResult simulate(const multibody::AxisMachine& machine, const Simulatio
     CvodeIntegrator cv(ode, 0.0, y.data(), co);
     double t = 0.0;
     on_sample(machine.sample(ode.state()));
-    const int n_mesh = machine.root_count() - 1;
+    const int n_mesh = machine.parameters().options.backlash ? 4 : 0;
     for (long k = 1; k <= n_out; ++k) {
       const double target = out_time(k);
       while (true) {
@@ -126,7 +126,7 @@ SimulationResult simulate(const multibody::AxisMachine& machine, const Simulatio
           }
           if (r[static_cast<std::size_t>(j)] > 0) ++res.stats.backlash_closings;
         }
-        if (r.back() > 0) ++res.stats.saturation_entries;
+        if (r[static_cast<std::size_t>(n_mesh)] > 0) ++res.stats.saturation_entries;
         if (o.restart_at_events) cv.reinitialize(t, y.data());
         if (t >= target) break;
       }
