@@ -138,73 +138,61 @@ struct AxisMachine::Impl {
 
 namespace {
 
-/// Linear torsional spring and damper between two pins about the common axis
-/// (b may be null: ground): T = -K (q_a - q_b) - D (u_a - u_b) on a, +T on b.
-class RelativeSpring : public SimTK::Force::Custom::Implementation {
+/// All the machine's force elements in one Force::Custom (one pass per realization
+/// instead of ten): the modal springs K_i and dampers D_i to the bullgear, the
+/// alidade springs K_A1 (J_A1-J_A2) and K_A2 (J_A2-ground); the four output meshes
+/// (drivetrain::mesh_torque on theta_Mk + theta_A1 - theta_B: -T on reducer k and on
+/// its housing J_A1, +T on the bullgear); the hydraulic motor torques V/4 (P_A - P_B)
+/// and the countertorques on each reducer coordinate (relative to the housing, so no
+/// reaction term in these coordinates); and the wind torque on the bullgear.
+class AxisForce : public SimTK::Force::Custom::Implementation {
  public:
-  RelativeSpring(const AxisMachine::Impl* m, SimTK::MobilizedBody a, const SimTK::MobilizedBody* b, double K, double D)
-      : m_(m), a_(a), has_b_(b != nullptr), K_(K), D_(D) {
-    if (b) b_ = *b;
-  }
+  explicit AxisForce(const AxisMachine::Impl* m) : m_(m) {}
   void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>&, SimTK::Vector_<SimTK::Vec3>&,
                  SimTK::Vector& mobility) const override {
-    const double dq = m_->q(a_, s) - (has_b_ ? m_->q(b_, s) : 0.0);
-    const double du = m_->u(a_, s) - (has_b_ ? m_->u(b_, s) : 0.0);
-    const double T = -K_ * dq - D_ * du;
-    m_->apply(a_, T, mobility);
-    if (has_b_) m_->apply(b_, -T, mobility);
-  }
-  SimTK::Real calcPotentialEnergy(const SimTK::State& s) const override {
-    const double dq = m_->q(a_, s) - (has_b_ ? m_->q(b_, s) : 0.0);
-    return 0.5 * K_ * dq * dq;
-  }
-
- private:
-  const AxisMachine::Impl* m_;
-  SimTK::MobilizedBody a_, b_;
-  bool has_b_;
-  double K_, D_;
-};
-
-/// The four output meshes (drivetrain::mesh_torque on theta_Mk + theta_A1 - theta_B):
-/// -T on reducer k and on its housing J_A1, +T on the bullgear.
-class GearMeshForce : public SimTK::Force::Custom::Implementation {
- public:
-  explicit GearMeshForce(const AxisMachine::Impl* m) : m_(m) {}
-  void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>&, SimTK::Vector_<SimTK::Vec3>&,
-                 SimTK::Vector& mobility) const override {
-    for (int k = 0; k < kReducers; ++k) {
-      const double T = m_->mesh_torque(k, s);
-      m_->apply(m_->reducers[k], -T, mobility);
-      if (m_->has_alidade) m_->apply(m_->A1, -T, mobility);
-      m_->apply(m_->bull, T, mobility);
+    const AxisMachine::Impl& m = *m_;
+    const auto& ax = m.p.axis;
+    const double qB = m.q(m.bull, s), uB = m.u(m.bull, s);
+    double TB = m.wind(s);
+    for (std::size_t i = 0; i < m.modes.size(); ++i) {
+      const double T = -ax.K[i] * (m.q(m.modes[i], s) - qB) - ax.D[i] * (m.u(m.modes[i], s) - uB);
+      m.apply(m.modes[i], T, mobility);
+      TB -= T;
     }
+    double TA1 = 0.0;
+    if (m.has_alidade) {
+      const double q1 = m.q(m.A1, s), q2 = m.q(m.A2, s);
+      const double T12 = -ax.K_A1 * (q1 - q2);
+      TA1 += T12;
+      m.apply(m.A2, -T12 - ax.K_A2 * q2, mobility);
+    }
+    const SimTK::Vector& z = m.z(s);
+    const double Th = hydraulics::motor_torque(m.V / kReducers, z[kPA], z[kPB]);
+    for (int k = 0; k < kReducers; ++k) {
+      const double T = m.mesh_torque(k, s);
+      m.apply(m.reducers[k], -T + Th + m.countertorque(k, s), mobility);
+      TA1 -= T;
+      TB += T;
+    }
+    if (m.has_alidade) m.apply(m.A1, TA1, mobility);
+    m.apply(m.bull, TB, mobility);
   }
   SimTK::Real calcPotentialEnergy(const SimTK::State& s) const override {
+    const AxisMachine::Impl& m = *m_;
+    const auto& ax = m.p.axis;
+    const double qB = m.q(m.bull, s);
     double e = 0.0;
-    for (int k = 0; k < kReducers; ++k) e += m_->mesh_energy(k, s);
+    for (std::size_t i = 0; i < m.modes.size(); ++i) {
+      const double d = m.q(m.modes[i], s) - qB;
+      e += 0.5 * ax.K[i] * d * d;
+    }
+    if (m.has_alidade) {
+      const double q1 = m.q(m.A1, s), q2 = m.q(m.A2, s);
+      e += 0.5 * ax.K_A1 * (q1 - q2) * (q1 - q2) + 0.5 * ax.K_A2 * q2 * q2;
+    }
+    for (int k = 0; k < kReducers; ++k) e += m.mesh_energy(k, s);
     return e;
   }
-
- private:
-  const AxisMachine::Impl* m_;
-};
-
-/// Hydraulic motor torques V/4 (P_A - P_B) and countertorques +-P_ct V_ct on each
-/// reducer coordinate (relative to the housing, so no reaction term in these
-/// coordinates), and the wind torque on the bullgear.
-class DriveForce : public SimTK::Force::Custom::Implementation {
- public:
-  explicit DriveForce(const AxisMachine::Impl* m) : m_(m) {}
-  void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>&, SimTK::Vector_<SimTK::Vec3>&,
-                 SimTK::Vector& mobility) const override {
-    const SimTK::Vector& z = m_->z(s);
-    const double Th = hydraulics::motor_torque(m_->V / kReducers, z[kPA], z[kPB]);
-    for (int k = 0; k < kReducers; ++k)
-      m_->apply(m_->reducers[k], Th + m_->countertorque(k, s), mobility);
-    m_->apply(m_->bull, m_->wind(s), mobility);
-  }
-  SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0.0; }
 
  private:
   const AxisMachine::Impl* m_;
@@ -312,19 +300,15 @@ AxisMachine::AxisMachine(const MachineParameters& params, MachineInputs inputs)
   m.bull = SimTK::MobilizedBody::Pin(m.matter.Ground(), X, rotor(ax.J_B), X);
   for (int i = 0; i < ax.modes; ++i) {
     m.modes.push_back(SimTK::MobilizedBody::Pin(m.matter.Ground(), X, rotor(ax.J[i]), X));
-    SimTK::Force::Custom(m.forces, new RelativeSpring(&m, m.modes.back(), &m.bull, ax.K[i], ax.D[i]));
   }
   if (ax.has_alidade) {
     m.has_alidade = true;
     m.A1 = SimTK::MobilizedBody::Pin(m.matter.Ground(), X, rotor(ax.J_A1), X);
     m.A2 = SimTK::MobilizedBody::Pin(m.matter.Ground(), X, rotor(ax.J_A2), X);
-    SimTK::Force::Custom(m.forces, new RelativeSpring(&m, m.A1, &m.A2, ax.K_A1, 0.0));
-    SimTK::Force::Custom(m.forces, new RelativeSpring(&m, m.A2, nullptr, ax.K_A2, 0.0));
   }
   for (int k = 0; k < kReducers; ++k)
     m.reducers[k] = SimTK::MobilizedBody::Pin(m.matter.Ground(), X, rotor(ax.J_m / kReducers), X);
-  SimTK::Force::Custom(m.forces, new GearMeshForce(&m));
-  SimTK::Force::Custom(m.forces, new DriveForce(&m));
+  SimTK::Force::Custom(m.forces, new AxisForce(&m));
   ControlSubsystem control(m.system, &m);
   m.control_index = control.getMySubsystemIndex();
   m.system.realizeTopology();

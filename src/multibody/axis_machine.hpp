@@ -4,12 +4,11 @@
 //   bodies: one MobilizedBody::Pin about the common axis for the bullgear J_B, each
 //     modal inertia J_i, the alidade J_A1, J_A2 (elevation) and four gear reducers
 //     (J_m/4 each, coordinate = motor angle relative to its housing J_A1 or ground);
-//   forces: modal springs K_i with dampers D_i and alidade springs K_A1, K_A2
-//     (RelativeSpring), each reducer's output mesh a dead-zone spring of stiffness
-//     K_G/4 on the deflection theta_Mk + theta_A1 - theta_B (GearMeshForce, over
-//     drivetrain/gear_mesh.hpp), the hydraulic motor torques V/4 (P_A - P_B) and the
-//     countertorques +-T_ct (DriveForce, over hydraulics/fluid_power.hpp), and the
-//     wind torque on the bullgear;
+//   forces (one Force::Custom, AxisForce, a thin adapter over drivetrain/ and
+//     hydraulics/): modal springs K_i with dampers D_i and alidade springs K_A1, K_A2,
+//     each reducer's output mesh a dead-zone spring of stiffness K_G/4 on the
+//     deflection theta_Mk + theta_A1 - theta_B, the hydraulic motor torques
+//     V/4 (P_A - P_B), the countertorques +-T_ct, and the wind torque on the bullgear;
 //   continuous Z states of a custom subsystem (ControlSubsystem): line pressures
 //     P_A, P_B, the rate-loop network states xM, xM+1 (linear-model equations) and
 //     energy accumulators, so one (q, u, z) holds the whole machine.
