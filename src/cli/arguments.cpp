@@ -86,9 +86,7 @@ Arguments parse(int argc, char** argv, int first, const std::set<std::string>& v
   return a;
 }
 
-ModelSelection select_model(const Arguments& args) {
-  if (args.positional.empty()) throw UsageError("missing MODEL.yaml (a model file or a built-in model name)");
-  if (args.positional.size() > 1) throw UsageError("unexpected argument '" + args.positional[1] + "'");
+std::vector<input::Override> set_overrides(const Arguments& args) {
   std::vector<input::Override> overrides;
   for (const auto& s : args.all("--set")) {
     try {
@@ -97,6 +95,13 @@ ModelSelection select_model(const Arguments& args) {
       throw UsageError(e.what());
     }
   }
+  return overrides;
+}
+
+ModelSelection select_model(const Arguments& args) {
+  if (args.positional.empty()) throw UsageError("missing MODEL.yaml (a model file or a built-in model name)");
+  if (args.positional.size() > 1) throw UsageError("unexpected argument '" + args.positional[1] + "'");
+  const std::vector<input::Override> overrides = set_overrides(args);
   ModelSelection sel;
   sel.options.modes = args.get_int("--modes", -1);
   if (args.has("--modes") && sel.options.modes < 1) throw UsageError("--modes expects a mode count of at least 1");

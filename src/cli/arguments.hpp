@@ -43,6 +43,9 @@ struct Arguments {
 Arguments parse(int argc, char** argv, int first, const std::set<std::string>& valued,
                 const std::set<std::string>& flags = {});
 
+/// The `--set KEY=VALUE` options as overrides; a malformed one is a UsageError.
+std::vector<input::Override> set_overrides(const Arguments& args);
+
 /// The model options every model command takes: MODEL.yaml, --modes, --damping, --set.
 struct ModelSelection {
   model::AxisModel model;

@@ -64,15 +64,7 @@ int run_simulate(int argc, char** argv) {
     return kExitOk;
   }
   if (args.positional.size() != 1) throw UsageError("expected one SCENARIO.yaml");
-  std::vector<input::Override> overrides;
-  for (const auto& s : args.all("--set")) {
-    try {
-      overrides.push_back(input::parse_override(s));
-    } catch (const std::invalid_argument& e) {
-      throw UsageError(e.what());
-    }
-  }
-  simulation::Scenario sc = simulation::load_scenario(args.positional[0], overrides);
+  simulation::Scenario sc = simulation::load_scenario(args.positional[0], set_overrides(args));
   if (args.has("--integrator")) {
     try {
       sc.simulation.integrator = simulation::parse_integrator(args.get("--integrator", ""));
