@@ -53,6 +53,7 @@ add_library(antservo_nonlinear STATIC
   multibody/axis_machine.cpp
   simulation/simulate.cpp
   simulation/scenario.cpp
+  simulation/linearize.cpp
 )
 target_include_directories(antservo_nonlinear PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${Simbody_INCLUDE_DIR})
 target_link_libraries(antservo_nonlinear PUBLIC antservo_physics antservo_linear antservo_cvode ${Simbody_LIBRARIES})

@@ -137,6 +137,7 @@ SimulationResult simulate(const multibody::AxisMachine& machine, const Simulatio
     res.completed = true;
     res.end_time = t;
   done:
+    res.final_y = y;
     const CvodeStatistics st = cv.statistics();
     res.stats.steps = st.steps;
     res.stats.rhs_evaluations = st.rhs_evaluations;
@@ -167,6 +168,8 @@ SimulationResult simulate(const multibody::AxisMachine& machine, const Simulatio
       res.stop_reason = std::string("Simbody integrator failed at ") + describe_state(machine.sample(integ->getState())) + ": " + e.what();
     }
     res.end_time = ts.getTime();
+    const SimTK::Vector& Yf = ts.getState().getY();
+    res.final_y.assign(&Yf[0], &Yf[0] + Yf.size());
     res.stats.steps = integ->getNumStepsTaken();
     res.stats.rhs_evaluations = integ->getNumRealizations();
     res.stats.error_test_failures = integ->getNumErrorTestFailures();

@@ -7,6 +7,7 @@
 // so an interrupted or failed run keeps what it computed.
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "multibody/axis_machine.hpp"
 
@@ -41,6 +42,7 @@ struct SimulationResult {
   double end_time = 0.0;
   std::string stop_reason;  ///< empty when completed; else where and why it stopped
   SimulationStatistics stats;
+  std::vector<double> final_y;  ///< the state (q, u, z) where the run ended
 };
 
 SimulationResult simulate(const multibody::AxisMachine& machine, const SimulationOptions& options,

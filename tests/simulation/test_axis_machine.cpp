@@ -259,3 +259,44 @@ TEST(AxisMachine, TorqueBiasProfileKeepsTheMeshesPreloadedUnderLoad) {
   // energy still balances with a load-dependent countertorque
   EXPECT_LT(std::abs(b.samples.back().energy_residual(b.samples.front())), 1e-6 * b.samples.back().energy_throughput);
 }
+
+#include "analysis/poles_zeros.hpp"
+#include "simulation/linearize.hpp"
+
+TEST(AxisMachine, LinearizationReproducesTheAnalyticPolesAndNamesTheExtraModes) {
+  for (const char* name : {"dsn70m-elevation", "dsn64m-azimuth"}) {
+    multibody::MachineOptions o;  // the report's assumptions: linearized orifice, no backlash
+    const auto params = report_machine(name, o);
+    multibody::MachineInputs in;
+    in.rate_command = [](double) { return 0.5; };  // a steady slow slew
+    const multibody::AxisMachine machine(params, in);
+    simulation::SimulationOptions so;
+    so.duration = 20.0;
+    so.output_interval = 0.1;
+    const auto res = simulation::simulate(machine, so, [](const multibody::MachineSample&) {});
+    ASSERT_TRUE(res.completed);
+    const auto lin = simulation::linearize_machine(machine, res.end_time, res.final_y);
+    const auto analytic = analysis::poles(linear::build_closed_loop(params.axis).F);
+    const auto id = simulation::identify_modes(lin.eigenvalues, analytic);
+    ASSERT_EQ(id.matched_machine.size(), analytic.size());
+    for (std::size_t i = 0; i < analytic.size(); ++i)
+      EXPECT_LT(id.relative_error[i], 1e-6) << name << " analytic pole " << analytic[i] << " machine " << id.matched_machine[i];
+    // The extra modes: zero eigenvalues of the bookkeeping states (command angle, four
+    // energy accumulators, the unused valve state), the reducers moving against one
+    // another (three pairs at +-j sqrt(K_G/J_m), no net flow, no bullgear torque), and
+    // the mean line pressure at -k_e/C_l.
+    const double w_diff = std::sqrt(params.axis.K_G / params.axis.J_m);
+    const auto lind = hydraulics::linearize(params.drive, params.calibration_rate);
+    const double mean_rate = -2.0 * lind.valve_slope / (params.drive.line.volume / params.drive.line.bulk_modulus);
+    int zeros = 0, diff = 0, mean = 0;
+    for (const auto& e : id.extra) {
+      if (std::abs(e) < 1e-6) ++zeros;
+      else if (std::abs(std::abs(e.imag()) - w_diff) < 1e-6 * w_diff && std::abs(e.real()) < 1e-6 * w_diff) ++diff;
+      else if (std::abs(e - mean_rate) < 1e-6 * std::abs(mean_rate)) ++mean;
+      else ADD_FAILURE() << name << ": unidentified machine mode " << e;
+    }
+    EXPECT_EQ(zeros, 6) << name;
+    EXPECT_EQ(diff, 6) << name;
+    EXPECT_EQ(mean, 1) << name;
+  }
+}
