@@ -70,5 +70,6 @@ add_executable(antservo
   cli/command_diagram.cpp
   cli/command_validate.cpp
   cli/command_simulate.cpp
+  cli/command_linearize.cpp
 )
 target_link_libraries(antservo PRIVATE antservo_linear antservo_nonlinear)

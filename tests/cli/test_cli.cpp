@@ -49,7 +49,7 @@ bool contains(const std::string& s, const std::string& part) { return s.find(par
 }  // namespace
 
 TEST(Cli, HelpForEveryCommand) {
-  for (const char* c : {"--help", "linear --help", "freqresp --help", "diagram --help", "validate --help", "simulate --help"}) {
+  for (const char* c : {"--help", "linear --help", "freqresp --help", "diagram --help", "validate --help", "simulate --help", "linearize --help"}) {
     const CliRun r = run(c);
     EXPECT_EQ(r.code, 0) << c;
     EXPECT_TRUE(contains(r.out, "usage")) << c;
@@ -228,4 +228,18 @@ TEST(Cli, SimulateBadScenarioExitsThree) {
   EXPECT_TRUE(contains(r.out, bad + ":3: key 'wat': unknown key")) << r.out;
   EXPECT_EQ(run("simulate").code, 2);
   EXPECT_EQ(run("simulate --help").code, 0);
+}
+
+TEST(Cli, LinearizeReproducesTheAnalyticPoles) {
+  const std::string scen = std::string(ANTSERVO_SOURCE_DIR) + "/config/scenarios/linearize-70m-elevation-slow-slew.yaml";
+  const CliRun r = run("linearize " + scen + " --format json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const YAML::Node j = YAML::Load(r.stdout_text);
+  EXPECT_EQ(j["matched"].size(), 21u);  // the closed-loop F of 70-m elevation, 5 modes
+  EXPECT_LT(j["worst_relative_error"].as<double>(), 1e-6);
+  int other = 0;
+  for (const auto& e : j["extra"]) other += e["kind"].as<std::string>() == "other";
+  EXPECT_EQ(other, 0);
+  EXPECT_EQ(run("linearize").code, 2);
+  EXPECT_EQ(run("linearize " + scen + " --format xml").code, 2);
 }

@@ -55,7 +55,8 @@ std::string replace(std::string t, const std::string& a, const std::string& b) {
 
 TEST(Scenario, ShippedScenariosLoad) {
   for (const char* f : {"linear-rate-step-70m-elevation.yaml", "slew-70m-elevation-saturating.yaml",
-                        "wind-ramp-70m-azimuth-ct1000psi.yaml", "wind-ramp-70m-azimuth-ct2000psi.yaml"}) {
+                        "wind-ramp-70m-azimuth-ct1000psi.yaml", "wind-ramp-70m-azimuth-ct2000psi.yaml",
+                        "linearize-70m-elevation-slow-slew.yaml"}) {
     const Scenario s = load_scenario(dir() + f);
     EXPECT_FALSE(s.name.empty()) << f;
     EXPECT_GT(s.simulation.duration, 0.0);

@@ -1,0 +1,112 @@
+// antservo linearize: the nonlinear machine's Jacobian at the end of a scenario,
+// its eigenvalues paired with the analytic closed-loop poles of the same axis.
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include "analysis/poles_zeros.hpp"
+#include "cli/arguments.hpp"
+#include "cli/commands.hpp"
+#include "linear/rate_loop_model.hpp"
+#include "report/json_writer.hpp"
+#include "simulation/linearize.hpp"
+#include "simulation/scenario.hpp"
+
+namespace antservo::cli {
+
+namespace {
+const char* const kHelp =
+    "usage: antservo linearize SCENARIO.yaml [--set KEY=VALUE]... [--format table|json|octave]\n\n"
+    "Runs the scenario to its end (the operating point: e.g. a steady slow slew with\n"
+    "every mesh preloaded), takes the Jacobian of the whole machine (q, u, z) there by\n"
+    "central differences, and pairs its eigenvalues with the poles of the analytic\n"
+    "closed-rate-loop F of the same axis. The machine's other modes are classified:\n"
+    "bookkeeping zeros, reducers moving against one another (+-j sqrt(K_G/J_m)), the\n"
+    "mean line pressure, or 'other' (a mode the lumped model does not have, e.g. from\n"
+    "an open mesh or the sqrt orifice away from the report's assumptions).\n"
+    "--format octave writes A for the control toolboxes.\n";
+
+const char* classify(const std::complex<double>& e, double w_diff, double mean_rate) {
+  if (std::abs(e) < 1e-6) return "zero (bookkeeping state or rigid rotation)";
+  if (std::abs(std::abs(e.imag()) - w_diff) < 1e-4 * w_diff && std::abs(e.real()) < 1e-2 * w_diff)
+    return "reducers against one another";
+  if (std::abs(e.imag()) < 1e-9 && std::abs(e.real() - mean_rate) < 1e-3 * std::abs(mean_rate)) return "mean line pressure";
+  return "other";
+}
+}  // namespace
+
+int run_linearize(int argc, char** argv) {
+  const Arguments args = parse(argc, argv, 2, {"--set", "--format"});
+  if (args.help) {
+    std::cout << kHelp;
+    return kExitOk;
+  }
+  if (args.positional.size() != 1) throw UsageError("expected one SCENARIO.yaml");
+  const std::string format = args.get("--format", "table");
+  if (format != "table" && format != "json" && format != "octave")
+    throw UsageError("--format expects table, json or octave, got '" + format + "'");
+  const simulation::Scenario sc = simulation::load_scenario(args.positional[0], set_overrides(args));
+  multibody::MachineParameters params;
+  try {
+    params = multibody::machine_parameters(sc.model, sc.lump, sc.drive, sc.machine);
+  } catch (const hydraulics::CalibrationError& e) {
+    throw input::InputError(sc.file, 0, "drive", std::string("calibration: ") + e.what());
+  }
+  const multibody::AxisMachine machine(params, sc.inputs());
+  simulation::SimulationOptions so = sc.simulation;
+  so.integrator = simulation::Integrator::Cvode;
+  const auto res = simulation::simulate(machine, so, [](const multibody::MachineSample&) {});
+  if (!res.completed) {
+    std::cerr << "antservo linearize: the run to the operating point stopped: " << res.stop_reason << "\n";
+    return kExitFailure;
+  }
+  const auto lin = simulation::linearize_machine(machine, res.end_time, res.final_y);
+  const auto analytic = analysis::poles(linear::build_closed_loop(params.axis).F);
+  const auto id = simulation::identify_modes(lin.eigenvalues, analytic);
+  const double w_diff = std::sqrt(params.axis.K_G / params.axis.J_m);
+  const auto ld = hydraulics::linearize(params.drive, params.calibration_rate);
+  const double mean_rate = -2.0 * ld.valve_slope / (params.drive.line.volume / params.drive.line.bulk_modulus);
+  double worst = 0.0;
+  for (double e : id.relative_error) worst = std::max(worst, e);
+
+  if (format == "octave") {
+    std::cout << "% antservo linearize " << sc.name << ": A = df/dy of the machine state (q, u, z) at t = " << res.end_time
+              << " s\nA = [";
+    for (Eigen::Index i = 0; i < lin.A.rows(); ++i) {
+      if (i) std::cout << ";\n     ";
+      for (Eigen::Index j = 0; j < lin.A.cols(); ++j) std::cout << (j ? " " : "") << report::JsonWriter::number(lin.A(i, j));
+    }
+    std::cout << "];\n";
+    return kExitOk;
+  }
+  if (format == "json") {
+    report::JsonWriter w(std::cout);
+    w.begin_object().field("scenario", sc.name).field("time_s", res.end_time).field("states", static_cast<int>(lin.A.rows()));
+    w.field("worst_relative_error", worst);
+    w.key("matched").begin_array();
+    for (std::size_t i = 0; i < analytic.size(); ++i) {
+      w.begin_object().key("analytic").begin_array().value(analytic[i].real()).value(analytic[i].imag()).end_array();
+      w.key("machine").begin_array().value(id.matched_machine[i].real()).value(id.matched_machine[i].imag()).end_array();
+      w.field("relative_error", id.relative_error[i]).end_object();
+    }
+    w.end_array();
+    w.key("extra").begin_array();
+    for (const auto& e : id.extra)
+      w.begin_object().key("eigenvalue").begin_array().value(e.real()).value(e.imag()).end_array()
+          .field("kind", classify(e, w_diff, mean_rate)).end_object();
+    w.end_array().end_object();
+    return kExitOk;
+  }
+  std::printf("%s: machine linearized at t = %.3f s, %ld states; analytic closed-loop F of %s, %d modes: %zu poles\n",
+              sc.name.c_str(), res.end_time, static_cast<long>(lin.A.rows()), sc.model.name.c_str(), params.axis.modes,
+              analytic.size());
+  std::printf("%-28s %-28s %s\n", "   analytic pole (re, im)", "   machine eigenvalue", "rel. error");
+  for (std::size_t i = 0; i < analytic.size(); ++i)
+    std::printf("%13.5E %13.5E  %13.5E %13.5E  %9.2e\n", analytic[i].real(), analytic[i].imag(), id.matched_machine[i].real(),
+                id.matched_machine[i].imag(), id.relative_error[i]);
+  std::printf("worst relative error %.2e\nextra machine modes:\n", worst);
+  for (const auto& e : id.extra) std::printf("%13.5E %13.5E  %s\n", e.real(), e.imag(), classify(e, w_diff, mean_rate));
+  return kExitOk;
+}
+
+}  // namespace antservo::cli
