@@ -22,6 +22,7 @@ struct CvodeIntegrator::Impl {
   SUNLinearSolver LS = nullptr;
   std::vector<int> roots;
   std::string error;
+  CvodeStatistics before_restarts;  // CVodeReInit zeroes CVODE's counters: keep the totals
   explicit Impl(OdeSystem& s) : sys(s) {}
   ~Impl() {
     if (mem) CVodeFree(&mem);
@@ -74,6 +75,7 @@ CvodeIntegrator::CvodeIntegrator(OdeSystem& system, double t0, const double* y0,
   m.LS = SUNLinSol_Dense(m.y, m.A, m.ctx);
   check(CVodeSetLinearSolver(m.mem, m.LS, m.A), "CVodeSetLinearSolver");
   check(CVodeSetMaxNumSteps(m.mem, o.max_steps_per_call), "CVodeSetMaxNumSteps");
+  check(CVodeSetJacEvalFrequency(m.mem, o.jacobian_interval), "CVodeSetJacEvalFrequency");
   if (o.max_step > 0) check(CVodeSetMaxStep(m.mem, o.max_step), "CVodeSetMaxStep");
   if (o.initial_step > 0) check(CVodeSetInitStep(m.mem, o.initial_step), "CVodeSetInitStep");
   if (system.root_count() > 0) {
@@ -106,15 +108,19 @@ const std::vector<int>& CvodeIntegrator::roots_found() const { return impl_->roo
 
 void CvodeIntegrator::reinitialize(double t, const double* y) {
   Impl& m = *impl_;
+  m.before_restarts = statistics();
   for (int i = 0; i < impl_->sys.size(); ++i) NV_Ith_S(m.y, i) = y[i];
   check(CVodeReInit(m.mem, t, m.y), "CVodeReInit");
 }
 
 CvodeStatistics CvodeIntegrator::statistics() const {
-  Impl& m = *impl_;
+  const Impl& m = *impl_;
   CvodeStatistics s;
   CVodeGetNumSteps(m.mem, &s.steps);
   CVodeGetNumRhsEvals(m.mem, &s.rhs_evaluations);
+  long ls_rhs = 0;
+  CVodeGetNumLinRhsEvals(m.mem, &ls_rhs);  // finite-difference Jacobian columns
+  s.rhs_evaluations += ls_rhs;
   CVodeGetNumJacEvals(m.mem, &s.jacobian_evaluations);
   CVodeGetNumErrTestFails(m.mem, &s.error_test_failures);
   CVodeGetNumNonlinSolvIters(m.mem, &s.nonlinear_iterations);
@@ -123,6 +129,14 @@ CvodeStatistics CvodeIntegrator::statistics() const {
   realtype h = 0;
   CVodeGetLastStep(m.mem, &h);
   s.last_step = h;
+  const CvodeStatistics& b = m.before_restarts;
+  s.steps += b.steps;
+  s.rhs_evaluations += b.rhs_evaluations;
+  s.jacobian_evaluations += b.jacobian_evaluations;
+  s.error_test_failures += b.error_test_failures;
+  s.nonlinear_iterations += b.nonlinear_iterations;
+  s.nonlinear_failures += b.nonlinear_failures;
+  s.root_evaluations += b.root_evaluations;
   return s;
 }
 

@@ -29,8 +29,11 @@ struct CvodeOptions {
   double max_step = 0.0;                   ///< 0: no limit
   double initial_step = 0.0;               ///< 0: CVODE's choice
   long max_steps_per_call = 200000;
+  long jacobian_interval = 51;  ///< steps between Jacobian evaluations (CVODE's default)
 };
 
+/// Totals over the whole run, restarts included; rhs_evaluations counts the
+/// finite-difference Jacobian columns too.
 struct CvodeStatistics {
   long steps = 0, rhs_evaluations = 0, jacobian_evaluations = 0, error_test_failures = 0;
   long nonlinear_iterations = 0, nonlinear_failures = 0, root_evaluations = 0, roots_found = 0;

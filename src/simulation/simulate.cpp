@@ -100,6 +100,7 @@ SimulationResult simulate(const multibody::AxisMachine& machine, const Simulatio
     co.relative_tolerance = o.tolerance;
     co.absolute_tolerance = machine.absolute_tolerances(o.tolerance / 1e-7);
     co.max_step = o.output_interval;
+    co.jacobian_interval = o.jacobian_interval;
     CvodeIntegrator cv(ode, 0.0, y.data(), co);
     double t = 0.0;
     on_sample(machine.sample(ode.state()));
@@ -116,7 +117,8 @@ SimulationResult simulate(const multibody::AxisMachine& machine, const Simulatio
           goto done;
         }
         if (status == CvodeIntegrator::Status::Reached) break;
-        // A contact change or saturation switch: count it, restart the multistep history.
+        // A contact change, saturation or relief switch: count it; restart the
+        // multistep history if asked.
         ++res.stats.root_stops;
         const auto& r = cv.roots_found();
         for (int j = 0; j < n_mesh; ++j) {
