@@ -16,7 +16,7 @@ using namespace antservo;
 int main(int argc, char** argv) {
   const std::string file = argc > 1 ? argv[1] : std::string(ANTSERVO_SOURCE_DIR) + "/config/scenarios/slew-70m-elevation-saturating.yaml";
   simulation::Scenario sc = simulation::load_scenario(file);
-  const auto params = multibody::machine_parameters(sc.model, sc.lump, sc.drive, sc.machine);
+  const auto params = simulation::machine_parameters(sc);
   const multibody::AxisMachine machine(params, sc.inputs());
   std::printf("%s: %s, %d modes, %.0f s simulated, tolerance %.0e, output every %.3f s\n", sc.name.c_str(),
               sc.model.name.c_str(), params.axis.modes, sc.simulation.duration, sc.simulation.tolerance,

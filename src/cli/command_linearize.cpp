@@ -46,12 +46,7 @@ int run_linearize(int argc, char** argv) {
   if (format != "table" && format != "json" && format != "octave")
     throw UsageError("--format expects table, json or octave, got '" + format + "'");
   const simulation::Scenario sc = simulation::load_scenario(args.positional[0], set_overrides(args));
-  multibody::MachineParameters params;
-  try {
-    params = multibody::machine_parameters(sc.model, sc.lump, sc.drive, sc.machine);
-  } catch (const hydraulics::CalibrationError& e) {
-    throw input::InputError(sc.file, 0, "drive", std::string("calibration: ") + e.what());
-  }
+  const multibody::MachineParameters params = simulation::machine_parameters(sc);
   const multibody::AxisMachine machine(params, sc.inputs());
   simulation::SimulationOptions so = sc.simulation;
   so.integrator = simulation::Integrator::Cvode;

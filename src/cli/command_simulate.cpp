@@ -72,12 +72,7 @@ int run_simulate(int argc, char** argv) {
       throw UsageError(std::string("--integrator: ") + e.what());
     }
   }
-  multibody::MachineParameters params;
-  try {
-    params = multibody::machine_parameters(sc.model, sc.lump, sc.drive, sc.machine);
-  } catch (const hydraulics::CalibrationError& e) {
-    throw input::InputError(sc.file, 0, "drive", std::string("calibration: ") + e.what());
-  }
+  const multibody::MachineParameters params = simulation::machine_parameters(sc);
   const multibody::AxisMachine machine(params, sc.inputs());
   const std::string dir = args.get("--out", "out/" + sc.name);
   make_dirs(dir);

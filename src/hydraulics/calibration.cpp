@@ -27,7 +27,7 @@ PhysicalDrive calibrate(double J_m, double omega_m, double D_over_C, const Drive
   const double valve_slope = V * d.operating_motor_rate / (2.0 * dP);  // k_e/2, k_e = Q0/(2 Delta) = V w0/dP
   const double leakage = D - valve_slope;
   if (leakage < 0.0)
-    throw CalibrationError("at the operating rate " + std::to_string(d.operating_motor_rate) +
+    throw CalibrationError("at the operating motor-shaft rate " + std::to_string(d.operating_motor_rate) +
                            " rad/s the valve's own flow-pressure slope gives D/C = " +
                            std::to_string(valve_slope / C) + " 1/s, above the model's " + std::to_string(D_over_C) +
                            ": choose a lower operating rate");

@@ -14,7 +14,7 @@
 //     energy accumulators, so one (q, u, z) holds the whole machine.
 // As in the report, the housing-acceleration term of the motor equation (1/N_r) is
 // left out: each reducer coordinate is its own pin.
-// Never `using namespace SimTK` here: Eigen headers must stay usable elsewhere.
+// The SimTK namespace is never opened wholesale here: Eigen headers must stay usable beside it.
 #include <Simbody.h>
 
 #include <array>

@@ -7,7 +7,8 @@
 // extra modes are the ones the lumped model has no room for (the reducers moving
 // against one another at sqrt(K_G/J_m), the mean line pressure at -k_e/C_l, and
 // zero eigenvalues of the bookkeeping states).
-// Includes Eigen and Simbody: no `using namespace SimTK` here.
+// Includes Eigen and Simbody, so SimTK names are always qualified (its operator
+// templates break Eigen's headers when the namespace is opened).
 #include <Eigen/Dense>
 #include <complex>
 #include <string>

@@ -298,4 +298,12 @@ Scenario load_scenario(const std::string& path, const std::vector<input::Overrid
   return s;
 }
 
+multibody::MachineParameters machine_parameters(const Scenario& sc) {
+  try {
+    return multibody::machine_parameters(sc.model, sc.lump, sc.drive, sc.machine);
+  } catch (const hydraulics::CalibrationError& e) {
+    throw input::InputError(sc.file, 0, "drive", std::string("calibration: ") + e.what());
+  }
+}
+
 }  // namespace antservo::simulation

@@ -44,4 +44,8 @@ struct Scenario {
 
 Scenario load_scenario(const std::string& path, const std::vector<input::Override>& overrides = {});
 
+/// The machine of a scenario (the drive calibrated to its model); a drive that
+/// cannot be calibrated is an InputError naming the scenario file and key 'drive'.
+multibody::MachineParameters machine_parameters(const Scenario& scenario);
+
 }  // namespace antservo::simulation
