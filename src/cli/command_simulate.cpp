@@ -85,6 +85,7 @@ int run_simulate(int argc, char** argv) {
   for (int k = 1; k <= 4; ++k) csv << ",mesh" << k << "_contact";
   for (int k = 1; k <= 4; ++k) csv << ",mesh" << k << "_torque_Nm";
   for (int k = 1; k <= 4; ++k) csv << ",countertorque" << k << "_Nm";
+  for (int k = 1; k <= 4; ++k) csv << ",control_mesh" << k << "_deflection_mrad";
   csv << ",wind_torque_axis_Nm,energy_residual_J\n";
 
   const double N = params.gear_ratio, to_deg = units::kRadToDeg / N, to_mdeg = units::kRadToMdeg / N;
@@ -109,6 +110,7 @@ int run_simulate(int argc, char** argv) {
     for (int c : s.mesh_contact) csv << ',' << c;
     for (double t : s.mesh_torque) csv << ',' << t;
     for (double t : s.countertorque) csv << ',' << t;
+    for (double d : s.control_mesh_deflection) csv << ',' << d * 1e3;
     csv << ',' << s.wind_torque * N << ',' << residual << '\n';
     if (++sum.n % 100 == 0) csv.flush();
     const double dt = s.time - sum.last_time;

@@ -25,6 +25,9 @@ struct AxisMachine::Impl {
   SimTK::MobilizedBody A1, A2;
   bool has_alidade = false;
   std::array<SimTK::MobilizedBody, kReducers> reducers;
+  std::array<SimTK::MobilizedBody, kReducers> rotors;  // control-motor rotors (optional)
+  bool has_rotors = false;
+  drivetrain::GearMesh control_mesh;
   SimTK::SubsystemIndex control_index;
   // derived
   drivetrain::GearMesh mesh;
@@ -64,10 +67,32 @@ struct AxisMachine::Impl {
   double housing_q(const SimTK::State& s) const { return has_alidade ? q(A1, s) : 0.0; }
   double housing_u(const SimTK::State& s) const { return has_alidade ? u(A1, s) : 0.0; }
 
+  /// The body the hydraulic motor turns: the control-motor rotor when modeled.
+  const SimTK::MobilizedBody& motor(int k) const { return has_rotors ? rotors[k] : reducers[k]; }
   double tachometer(const SimTK::State& s) const {
     double t = 0.0;
-    for (const auto& r : reducers) t += u(r, s);
+    for (int k = 0; k < kReducers; ++k) t += u(motor(k), s);
     return t / kReducers;
+  }
+  double control_deflection(int k, const SimTK::State& s) const { return q(rotors[k], s) - q(reducers[k], s); }
+  double control_deflection_rate(int k, const SimTK::State& s) const { return u(rotors[k], s) - u(reducers[k], s); }
+  /// Torque the rotor applies to the reducer through the control-motor mesh.
+  double control_torque(int k, const SimTK::State& s) const {
+    const double x = control_deflection(k, s), xd = control_deflection_rate(k, s);
+    if (control_mesh.clearance > 0.0) return drivetrain::mesh_torque(control_mesh, x, xd);
+    return control_mesh.stiffness * x + control_mesh.contact_damping * xd;
+  }
+  double control_elastic(int k, const SimTK::State& s) const {
+    const double x = control_deflection(k, s);
+    if (control_mesh.clearance > 0.0)
+      return drivetrain::mesh_torque(control_mesh, x, 0.0) == 0.0 ? 0.0
+                                                                  : control_mesh.stiffness * (x - std::copysign(0.5 * control_mesh.clearance, x));
+    return control_mesh.stiffness * x;
+  }
+  double control_energy(int k, const SimTK::State& s) const {
+    const double x = control_deflection(k, s);
+    if (control_mesh.clearance > 0.0) return drivetrain::mesh_energy(control_mesh, x);
+    return 0.5 * control_mesh.stiffness * x * x;
   }
   double encoder_angle(const SimTK::State& s) const { return q(bull, s) - housing_q(s); }
   double encoder_rate(const SimTK::State& s) const { return u(bull, s) - housing_u(s); }
@@ -170,7 +195,13 @@ class AxisForce : public SimTK::Force::Custom::Implementation {
     const double Th = hydraulics::motor_torque(m.V / kReducers, z[kPA], z[kPB]);
     for (int k = 0; k < kReducers; ++k) {
       const double T = m.mesh_torque(k, s);
-      m.apply(m.reducers[k], -T + Th + m.countertorque(k, s), mobility);
+      if (m.has_rotors) {
+        const double Tc = m.control_torque(k, s);
+        m.apply(m.rotors[k], Th - Tc, mobility);
+        m.apply(m.reducers[k], -T + Tc + m.countertorque(k, s), mobility);
+      } else {
+        m.apply(m.reducers[k], -T + Th + m.countertorque(k, s), mobility);
+      }
       TA1 -= T;
       TB += T;
     }
@@ -190,7 +221,10 @@ class AxisForce : public SimTK::Force::Custom::Implementation {
       const double q1 = m.q(m.A1, s), q2 = m.q(m.A2, s);
       e += 0.5 * ax.K_A1 * (q1 - q2) * (q1 - q2) + 0.5 * ax.K_A2 * q2 * q2;
     }
-    for (int k = 0; k < kReducers; ++k) e += m.mesh_energy(k, s);
+    for (int k = 0; k < kReducers; ++k) {
+      e += m.mesh_energy(k, s);
+      if (m.has_rotors) e += m.control_energy(k, s);
+    }
     return e;
   }
 
@@ -230,12 +264,13 @@ class ControlGuts : public SimTK::Subsystem::Guts {
     const double wind_power = m.wind(s) * m.u(m.bull, s);
     double hyd = 0.0, ext = wind_power, diss = 0.0, gross = std::abs(wind_power);
     for (int k = 0; k < kReducers; ++k) {
-      const double w = m.u(m.reducers[k], s);
-      hyd += Th * w;
+      const double wm = m.u(m.motor(k), s), wr = m.u(m.reducers[k], s);
+      hyd += Th * wm;
       const double Tc = m.countertorque(k, s);
-      ext += Tc * w;
-      gross += std::abs(Th * w) + std::abs(Tc * w);
+      ext += Tc * wr;
+      gross += std::abs(Th * wm) + std::abs(Tc * wr);
       diss += (m.mesh_torque(k, s) - m.mesh_elastic(k, s)) * m.deflection_rate(k, s);
+      if (m.has_rotors) diss += (m.control_torque(k, s) - m.control_elastic(k, s)) * m.control_deflection_rate(k, s);
     }
     for (std::size_t j = 0; j < m.modes.size(); ++j) {
       const double du = m.u(m.modes[j], s) - m.u(m.bull, s);
@@ -306,8 +341,20 @@ AxisMachine::AxisMachine(const MachineParameters& params, MachineInputs inputs)
     m.A1 = SimTK::MobilizedBody::Pin(m.matter.Ground(), X, rotor(ax.J_A1), X);
     m.A2 = SimTK::MobilizedBody::Pin(m.matter.Ground(), X, rotor(ax.J_A2), X);
   }
-  for (int k = 0; k < kReducers; ++k)
-    m.reducers[k] = SimTK::MobilizedBody::Pin(m.matter.Ground(), X, rotor(ax.J_m / kReducers), X);
+  m.has_rotors = o.control_motor_mesh;
+  const double f = m.has_rotors ? o.control_motor_inertia_fraction : 0.0;
+  if (m.has_rotors) {
+    if (!(f > 0.0 && f < 1.0)) throw std::invalid_argument("control_motor_inertia_fraction must be in (0, 1)");
+    if (!(o.control_motor_stiffness > 0.0)) throw std::invalid_argument("control_motor_stiffness must be positive");
+    if (!(o.control_motor_clearance >= 0.0)) throw std::invalid_argument("control_motor_clearance must be non-negative");
+    m.control_mesh.stiffness = o.control_motor_stiffness;
+    m.control_mesh.clearance = o.control_motor_clearance;
+    m.control_mesh.contact_damping = o.contact_damping_ratio * 2.0 * std::sqrt(o.control_motor_stiffness * f * ax.J_m / kReducers);
+  }
+  for (int k = 0; k < kReducers; ++k) {
+    m.reducers[k] = SimTK::MobilizedBody::Pin(m.matter.Ground(), X, rotor((1.0 - f) * ax.J_m / kReducers), X);
+    if (m.has_rotors) m.rotors[k] = SimTK::MobilizedBody::Pin(m.matter.Ground(), X, rotor(f * ax.J_m / kReducers), X);
+  }
   SimTK::Force::Custom(m.forces, new AxisForce(&m));
   ControlSubsystem control(m.system, &m);
   m.control_index = control.getMySubsystemIndex();
@@ -332,6 +379,7 @@ SimTK::State AxisMachine::initial_state() const {
     double x = T / m.mesh.stiffness;
     if (m.p.options.backlash && T != 0.0) x += std::copysign(0.5 * m.mesh.clearance, T);
     m.reducers[k].setOneQ(s, 0, x);
+    if (m.has_rotors) m.rotors[k].setOneQ(s, 0, x);  // control mesh centred in its clearance
   }
   SimTK::Vector& z = s.updZ(m.control_index);
   z[kPA] = m.P_mid;
@@ -369,6 +417,12 @@ MachineSample AxisMachine::sample(const SimTK::State& s) const {
                                              : (o.mesh_deflection[k] >= 0 ? 1 : -1);
     o.mesh_torque[k] = m.mesh_torque(k, s);
     o.countertorque[k] = m.countertorque(k, s);
+    if (m.has_rotors) {
+      o.control_mesh_deflection[k] = m.control_deflection(k, s);
+      o.control_mesh_contact[k] = m.control_mesh.clearance > 0.0
+                                      ? static_cast<int>(drivetrain::mesh_contact(m.control_mesh, o.control_mesh_deflection[k]))
+                                      : (o.control_mesh_deflection[k] >= 0 ? 1 : -1);
+    }
   }
   o.wind_torque = m.wind(s);
   o.kinetic = m.system.calcKineticEnergy(s);
@@ -381,7 +435,9 @@ MachineSample AxisMachine::sample(const SimTK::State& s) const {
 }
 
 int AxisMachine::root_count() const {
-  return (impl_->p.options.backlash ? kReducers : 0) + 1 + (impl_->line.relief_pressure > 0.0 ? 2 : 0);
+  const Impl& m = *impl_;
+  return (m.p.options.backlash ? kReducers : 0) + 1 + (m.line.relief_pressure > 0.0 ? 2 : 0) +
+         (m.has_rotors && m.control_mesh.clearance > 0.0 ? kReducers : 0);
 }
 
 void AxisMachine::roots(const SimTK::State& s, double* g) const {
@@ -394,6 +450,8 @@ void AxisMachine::roots(const SimTK::State& s, double* g) const {
     g[n++] = m.z(s)[kPA] - m.line.relief_pressure;
     g[n++] = m.z(s)[kPB] - m.line.relief_pressure;
   }
+  if (m.has_rotors && m.control_mesh.clearance > 0.0)
+    for (int k = 0; k < kReducers; ++k) g[n++] = drivetrain::mesh_contact_margin(m.control_mesh, m.control_deflection(k, s));
 }
 
 std::vector<double> AxisMachine::absolute_tolerances(double scale) const {

@@ -43,6 +43,14 @@ struct MachineOptions {
   double valve_bandwidth_hz = 0.0;  ///< first-order valve (spool) bandwidth, Hz; 0: ideal valve (report; it quotes 50 Hz)
   bool torque_bias = false;         ///< countertorque follows the drive load (drivetrain::torque_bias) instead of P_ct V_ct
   drivetrain::TorqueBiasProfile torque_bias_profile;  ///< per reducer, N m at the motor shaft
+  /// Optional control-motor rotor per reducer, meshing with the reducer's first gear
+  /// through a second dead zone that the countertorque cannot preload (the report:
+  /// backlash is removed everywhere but there). The hydraulic torque then acts on
+  /// the rotor, the countertorque on the reducer, and the tachometer reads the rotor.
+  bool control_motor_mesh = false;
+  double control_motor_inertia_fraction = 0.5;  ///< rotor's share of J_m/4 (0..1)
+  double control_motor_stiffness = 0.0;         ///< N m/rad at the motor shaft
+  double control_motor_clearance = 0.0;         ///< total backlash, motor-shaft rad (0: none)
   double position_gain = 0.0;       ///< position loop K_p, 1/s (0: rate command only)
   double rate_limit = 0.0;          ///< |rate command| limit, motor rad/s (0: none)
 };
@@ -86,6 +94,8 @@ struct MachineSample {
   std::array<int, 4> mesh_contact{};        ///< -1, 0, +1
   std::array<double, 4> mesh_torque{};      ///< N m
   std::array<double, 4> countertorque{};    ///< N m
+  std::array<double, 4> control_mesh_deflection{};  ///< rotor - reducer, motor rad (0 without control-motor meshes)
+  std::array<int, 4> control_mesh_contact{};        ///< -1, 0, +1
   double wind_torque = 0.0;      ///< N m at the bullgear (motor shaft)
   double kinetic = 0.0, potential = 0.0;    ///< J
   double hydraulic_work = 0.0, dissipated = 0.0, external_work = 0.0;  ///< J, integrated
@@ -108,8 +118,9 @@ class AxisMachine {
   /// Realizes `s` to Acceleration and reads the signals.
   MachineSample sample(const SimTK::State& s) const;
   /// Root functions for event location, in this order: mesh contact margins (4, when
-  /// backlash is on), the valve saturation margin |i| - limit, and the relief margins
-  /// P_A - P_relief, P_B - P_relief (when a relief valve is set).
+  /// backlash is on), the valve saturation margin |i| - limit, the relief margins
+  /// P_A - P_relief, P_B - P_relief (when a relief valve is set), and the
+  /// control-motor mesh margins (4, when those meshes have a clearance).
   int root_count() const;
   void roots(const SimTK::State& s, double* g) const;
   /// Absolute tolerances per Y entry (q, u, z), scaled to each state's size.

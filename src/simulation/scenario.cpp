@@ -191,7 +191,7 @@ Scenario load_scenario(const std::string& path, const std::vector<input::Overrid
     doc.require_map(m, "machine");
     doc.reject_unknown_keys(m, "machine", {"orifice", "backlash", "clearance_motor_rad", "leakage", "contact_damping_ratio",
                                            "countertorque_pressure", "countertorque_displacement", "position_gain", "rate_limit",
-                                           "valve_bandwidth_hz", "torque_bias"});
+                                           "valve_bandwidth_hz", "torque_bias", "control_motor_mesh"});
     auto& o = s.machine;
     if (YAML::Node n = m["orifice"]; n.IsDefined()) {
       const std::string v = doc.string(n, "machine.orifice");
@@ -214,6 +214,23 @@ Scenario load_scenario(const std::string& path, const std::vector<input::Overrid
     nonneg("position_gain", o.position_gain, 1.0);
     nonneg("rate_limit", o.rate_limit, deg * N);
     nonneg("valve_bandwidth_hz", o.valve_bandwidth_hz, 1.0);
+    if (YAML::Node cm = m["control_motor_mesh"]; cm.IsDefined()) {
+      // {inertia_fraction, stiffness (N-m/rad at the motor shaft), clearance_motor_rad}
+      const std::string path = "machine.control_motor_mesh";
+      doc.require_map(cm, path);
+      doc.reject_unknown_keys(cm, path, {"inertia_fraction", "stiffness", "clearance_motor_rad"});
+      YAML::Node fn = doc.required(cm, path, "inertia_fraction");
+      o.control_motor_inertia_fraction = doc.number(fn, path + ".inertia_fraction");
+      if (!(o.control_motor_inertia_fraction > 0.0 && o.control_motor_inertia_fraction < 1.0))
+        doc.fail(path + ".inertia_fraction", fn, "expected a fraction of J_m/4 in (0, 1), got " + fn.Scalar());
+      YAML::Node kn = doc.required(cm, path, "stiffness");
+      o.control_motor_stiffness = doc.number(kn, path + ".stiffness");
+      if (!(o.control_motor_stiffness > 0.0)) doc.fail(path + ".stiffness", kn, "expected a positive stiffness in N-m/rad, got " + kn.Scalar());
+      YAML::Node cn2 = doc.required(cm, path, "clearance_motor_rad");
+      o.control_motor_clearance = doc.number(cn2, path + ".clearance_motor_rad");
+      if (o.control_motor_clearance < 0.0) doc.fail(path + ".clearance_motor_rad", cn2, "expected a non-negative clearance, got " + cn2.Scalar());
+      o.control_motor_mesh = true;
+    }
     if (YAML::Node tb = m["torque_bias"]; tb.IsDefined()) {
       // {min_motor_Nm, gain, max_motor_Nm}: per reducer, at the motor shaft
       doc.require_map(tb, "machine.torque_bias");

@@ -300,3 +300,35 @@ TEST(AxisMachine, LinearizationReproducesTheAnalyticPolesAndNamesTheExtraModes) 
     EXPECT_EQ(mean, 1) << name;
   }
 }
+
+TEST(AxisMachine, ControlMotorMeshOpensWhenTheDriveReversesAndEnergyBalances) {
+  auto o = backlash_options(1000);
+  o.control_motor_mesh = true;
+  o.control_motor_inertia_fraction = 0.6;
+  const auto base = multibody::machine_parameters(model::load_model("dsn70m-azimuth"), {}, hydraulics::DriveDesign{}, o);
+  auto with = [&](double clearance) {
+    auto p = base;
+    p.options.control_motor_stiffness = p.axis.K_G;  // four times an output mesh
+    p.options.control_motor_clearance = clearance;
+    multibody::MachineInputs in;
+    in.rate_command = [](double t) { return 5.0 * std::sin(2.0 * t); };  // reversing drive torque
+    return run(p, in, 4.0);
+  };
+  const SimRun r = with(0.05);
+  ASSERT_TRUE(r.result.completed) << r.result.stop_reason;
+  bool pos = false, neg = false, open = false;
+  for (const auto& s : r.samples) {
+    pos = pos || s.control_mesh_contact[0] > 0;
+    neg = neg || s.control_mesh_contact[0] < 0;
+    open = open || s.control_mesh_contact[0] == 0;
+  }
+  // the countertorque cannot preload this mesh: it starts centred, then takes the
+  // drive torque on one flank and, when the drive reverses, crosses to the other
+  EXPECT_TRUE(pos && neg && open);
+  const auto& last = r.samples.back();
+  EXPECT_LT(std::abs(last.energy_residual(r.samples.front())), 1e-6 * last.energy_throughput);
+  // with no clearance the extra rotor only adds a stiff spring: no flank changes at all
+  const SimRun tight = with(0.0);
+  ASSERT_TRUE(tight.result.completed);
+  for (const auto& s : tight.samples) EXPECT_NE(s.control_mesh_contact[0], 0);
+}

@@ -106,6 +106,8 @@ TEST(Scenario, RejectionsNameFileLineKey) {
       {kGood + "integrator: euler\n", "integrator", "unknown integrator", 10},
       {kGood + "modes: 9\n", "mode_frequencies", "more modes than the file lists", 0},
       {kGood + "command2: {}\n", "command2", "unknown key", 10},
+      {replace(kGood, "  backlash: true\n", "  backlash: true\n  control_motor_mesh: {inertia_fraction: 1.5, stiffness: 500, clearance_motor_rad: 0.05}\n"),
+       "machine.control_motor_mesh.inertia_fraction", "in (0, 1)", 7},
   };
   for (const auto& c : cases) {
     const InputError e = error_of(c.text);
