@@ -102,12 +102,6 @@ int Document::line_of(const std::string& path, const YAML::Node& at) const {
   return 0;
 }
 
-std::string Document::where(const std::string& path, const YAML::Node& at) const {
-  if (const Override* ov = override_for(path)) return file_ + ": --set " + ov->key + "=" + ov->value;
-  const int line = line_of(path, at);
-  return line > 0 ? file_ + ":" + std::to_string(line) : file_;
-}
-
 void Document::fail(const std::string& key_path, const YAML::Node& at, const std::string& message) const {
   if (const Override* ov = override_for(key_path))
     throw InputError(file_, 0, key_path, "(from --set " + ov->key + "=" + ov->value + ") " + message);

@@ -62,8 +62,6 @@ class Document {
   bool boolean(const YAML::Node& node, const std::string& path) const;
   std::vector<double> number_list(const YAML::Node& node, const std::string& path) const;
 
-  /// "file:line" (or "file (--set K=V)") for `path`.
-  std::string where(const std::string& path, const YAML::Node& at) const;
   int line_of(const std::string& path, const YAML::Node& at) const;
 
  private:
