@@ -69,13 +69,24 @@ struct AxisMachine::Impl {
 
   /// The body the hydraulic motor turns: the control-motor rotor when modeled.
   const SimTK::MobilizedBody& motor(int k) const { return has_rotors ? rotors[k] : reducers[k]; }
+  // Housing-mounted bodies (reducers, rotors): their motor angle relative to the
+  // housing theta_M = q + c theta_A1, c = 1 - 1/N_r when they are pins on J_A1
+  // (housing acceleration kept), c = 0 when they are pins to ground.
+  double housing_coupling = 0.0;
+  double mq(const SimTK::MobilizedBody& b, const SimTK::State& s) const { return q(b, s) + housing_coupling * housing_q(s); }
+  double mu(const SimTK::MobilizedBody& b, const SimTK::State& s) const { return u(b, s) + housing_coupling * housing_u(s); }
+  /// A torque on theta_M: T on the body's own mobility and c T on J_A1 (virtual work).
+  void apply_motor(const SimTK::MobilizedBody& b, double torque, SimTK::Vector& mobility) const {
+    apply(b, torque, mobility);
+    if (housing_coupling != 0.0) apply(A1, housing_coupling * torque, mobility);
+  }
   double tachometer(const SimTK::State& s) const {
     double t = 0.0;
-    for (int k = 0; k < kReducers; ++k) t += u(motor(k), s);
+    for (int k = 0; k < kReducers; ++k) t += mu(motor(k), s);
     return t / kReducers;
   }
-  double control_deflection(int k, const SimTK::State& s) const { return q(rotors[k], s) - q(reducers[k], s); }
-  double control_deflection_rate(int k, const SimTK::State& s) const { return u(rotors[k], s) - u(reducers[k], s); }
+  double control_deflection(int k, const SimTK::State& s) const { return mq(rotors[k], s) - mq(reducers[k], s); }
+  double control_deflection_rate(int k, const SimTK::State& s) const { return mu(rotors[k], s) - mu(reducers[k], s); }
   /// Torque the rotor applies to the reducer through the control-motor mesh.
   double control_torque(int k, const SimTK::State& s) const {
     const double x = control_deflection(k, s), xd = control_deflection_rate(k, s);
@@ -141,8 +152,8 @@ struct AxisMachine::Impl {
       return {K_q * i - k_e * (PA - P_mid), -K_q * i - k_e * (PB - P_mid)};
     return hydraulics::servovalve_flows(p.drive.valve, i, PA, PB);
   }
-  double deflection(int k, const SimTK::State& s) const { return q(reducers[k], s) + housing_q(s) - q(bull, s); }
-  double deflection_rate(int k, const SimTK::State& s) const { return u(reducers[k], s) + housing_u(s) - u(bull, s); }
+  double deflection(int k, const SimTK::State& s) const { return mq(reducers[k], s) + housing_q(s) - q(bull, s); }
+  double deflection_rate(int k, const SimTK::State& s) const { return mu(reducers[k], s) + housing_u(s) - u(bull, s); }
   double mesh_torque(int k, const SimTK::State& s) const {
     const double x = deflection(k, s), xd = deflection_rate(k, s);
     if (p.options.backlash) return drivetrain::mesh_torque(mesh, x, xd);
@@ -197,10 +208,10 @@ class AxisForce : public SimTK::Force::Custom::Implementation {
       const double T = m.mesh_torque(k, s);
       if (m.has_rotors) {
         const double Tc = m.control_torque(k, s);
-        m.apply(m.rotors[k], Th - Tc, mobility);
-        m.apply(m.reducers[k], -T + Tc + m.countertorque(k, s), mobility);
+        m.apply_motor(m.rotors[k], Th - Tc, mobility);
+        m.apply_motor(m.reducers[k], -T + Tc + m.countertorque(k, s), mobility);
       } else {
-        m.apply(m.reducers[k], -T + Th + m.countertorque(k, s), mobility);
+        m.apply_motor(m.reducers[k], -T + Th + m.countertorque(k, s), mobility);
       }
       TA1 -= T;
       TB += T;
@@ -264,7 +275,7 @@ class ControlGuts : public SimTK::Subsystem::Guts {
     const double wind_power = m.wind(s) * m.u(m.bull, s);
     double hyd = 0.0, ext = wind_power, diss = 0.0, gross = std::abs(wind_power);
     for (int k = 0; k < kReducers; ++k) {
-      const double wm = m.u(m.motor(k), s), wr = m.u(m.reducers[k], s);
+      const double wm = m.mu(m.motor(k), s), wr = m.mu(m.reducers[k], s);
       hyd += Th * wm;
       const double Tc = m.countertorque(k, s);
       ext += Tc * wr;
@@ -351,9 +362,12 @@ AxisMachine::AxisMachine(const MachineParameters& params, MachineInputs inputs)
     m.control_mesh.clearance = o.control_motor_clearance;
     m.control_mesh.contact_damping = o.contact_damping_ratio * 2.0 * std::sqrt(o.control_motor_stiffness * f * ax.J_m / kReducers);
   }
+  const bool on_housing = o.housing_acceleration && m.has_alidade;
+  m.housing_coupling = on_housing ? 1.0 - 1.0 / m.p.gear_ratio : 0.0;
+  SimTK::MobilizedBody& mount = on_housing ? m.A1 : m.matter.updGround();
   for (int k = 0; k < kReducers; ++k) {
-    m.reducers[k] = SimTK::MobilizedBody::Pin(m.matter.Ground(), X, rotor((1.0 - f) * ax.J_m / kReducers), X);
-    if (m.has_rotors) m.rotors[k] = SimTK::MobilizedBody::Pin(m.matter.Ground(), X, rotor(f * ax.J_m / kReducers), X);
+    m.reducers[k] = SimTK::MobilizedBody::Pin(mount, X, rotor((1.0 - f) * ax.J_m / kReducers), X);
+    if (m.has_rotors) m.rotors[k] = SimTK::MobilizedBody::Pin(mount, X, rotor(f * ax.J_m / kReducers), X);
   }
   SimTK::Force::Custom(m.forces, new AxisForce(&m));
   ControlSubsystem control(m.system, &m);

@@ -191,7 +191,8 @@ Scenario load_scenario(const std::string& path, const std::vector<input::Overrid
     doc.require_map(m, "machine");
     doc.reject_unknown_keys(m, "machine", {"orifice", "backlash", "clearance_motor_rad", "leakage", "contact_damping_ratio",
                                            "countertorque_pressure", "countertorque_displacement", "position_gain", "rate_limit",
-                                           "valve_bandwidth_hz", "torque_bias", "control_motor_mesh"});
+                                           "valve_bandwidth_hz", "torque_bias", "control_motor_mesh",
+                                           "housing_acceleration"});
     auto& o = s.machine;
     if (YAML::Node n = m["orifice"]; n.IsDefined()) {
       const std::string v = doc.string(n, "machine.orifice");
@@ -200,6 +201,7 @@ Scenario load_scenario(const std::string& path, const std::vector<input::Overrid
     }
     if (YAML::Node n = m["backlash"]; n.IsDefined()) o.backlash = doc.boolean(n, "machine.backlash");
     if (YAML::Node n = m["leakage"]; n.IsDefined()) o.leakage = doc.boolean(n, "machine.leakage");
+    if (YAML::Node n = m["housing_acceleration"]; n.IsDefined()) o.housing_acceleration = doc.boolean(n, "machine.housing_acceleration");
     auto nonneg = [&](const char* key, double& out, double factor) {
       if (YAML::Node n = m[key]; n.IsDefined()) {
         const double v = doc.number(n, std::string("machine.") + key);

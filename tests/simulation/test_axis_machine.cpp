@@ -332,3 +332,40 @@ TEST(AxisMachine, ControlMotorMeshOpensWhenTheDriveReversesAndEnergyBalances) {
   ASSERT_TRUE(tight.result.completed);
   for (const auto& s : tight.samples) EXPECT_NE(s.control_mesh_contact[0], 0);
 }
+
+TEST(AxisMachine, HousingAccelerationTermMovesThePolesByOrderJmOverNrJA1) {
+  auto poles_with = [](bool housing) {
+    multibody::MachineOptions o;
+    o.housing_acceleration = housing;
+    const auto params = report_machine("dsn70m-elevation", o);
+    const multibody::AxisMachine machine(params, {});
+    const auto lin = simulation::linearize_machine(machine, 0.0);
+    const auto analytic = analysis::poles(linear::build_closed_loop(params.axis).F);
+    return std::make_pair(simulation::identify_modes(lin.eigenvalues, analytic), params);
+  };
+  const auto [off, params] = poles_with(false);
+  const auto on = poles_with(true).first;
+  double shift = 0.0;
+  for (std::size_t i = 0; i < off.matched_machine.size(); ++i)
+    shift = std::max(shift, std::abs(on.matched_machine[i] - off.matched_machine[i]) / std::max(std::abs(off.matched_machine[i]), 1.0));
+  // The motor inertia seen by the alidade through the housing term is J_m/N_r beside J_A1.
+  const double scale = params.axis.J_m / (params.gear_ratio * params.axis.J_A1);
+  std::printf("housing-acceleration term: largest pole shift %.3e (J_m/(N_r J_A1) = %.3e)\n", shift, scale);
+  EXPECT_GT(shift, 0.05 * scale);
+  EXPECT_LT(shift, 5.0 * scale);
+  for (double e : off.relative_error) EXPECT_LT(e, 1e-6);  // off: the report's model exactly
+}
+
+TEST(AxisMachine, HousingAccelerationKeepsTheEnergyBalance) {
+  auto o = backlash_options(1000);
+  o.housing_acceleration = true;
+  const auto params = multibody::machine_parameters(model::load_model("dsn70m-elevation"), {}, hydraulics::DriveDesign{}, o);
+  multibody::MachineInputs in;
+  in.rate_command = [](double t) { return t < 0.5 ? 0.0 : 150.0; };
+  in.wind_torque = [](double t) { return t < 1.0 ? 0.0 : 60.0; };
+  const SimRun r = run(params, in, 3.0);
+  ASSERT_TRUE(r.result.completed) << r.result.stop_reason;
+  const auto& last = r.samples.back();
+  EXPECT_LT(std::abs(last.energy_residual(r.samples.front())), 1e-6 * last.energy_throughput);
+  EXPECT_GT(r.result.stats.backlash_openings, 0);
+}
