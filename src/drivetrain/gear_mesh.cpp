@@ -6,6 +6,7 @@
 namespace antservo::drivetrain {
 
 MeshContact mesh_contact(const GearMesh& m, double x) {
+  if (m.clearance <= 0.0) return x >= 0.0 ? MeshContact::Positive : MeshContact::Negative;
   const double h = 0.5 * m.clearance;
   if (x > h) return MeshContact::Positive;
   if (x < -h) return MeshContact::Negative;
@@ -13,10 +14,17 @@ MeshContact mesh_contact(const GearMesh& m, double x) {
 }
 
 double mesh_torque(const GearMesh& m, double x, double xdot) {
+  if (m.clearance <= 0.0) return m.stiffness * x + m.contact_damping * xdot;  // permanently engaged
   const double h = 0.5 * m.clearance;
   if (x > h) return std::max(0.0, m.stiffness * (x - h) + m.contact_damping * xdot);
   if (x < -h) return std::min(0.0, m.stiffness * (x + h) + m.contact_damping * xdot);
   return 0.0;
+}
+
+double mesh_elastic_torque(const GearMesh& m, double x) {
+  const double h = 0.5 * std::max(m.clearance, 0.0);
+  const double over = x > h ? x - h : (x < -h ? x + h : 0.0);
+  return m.stiffness * over;
 }
 
 double mesh_energy(const GearMesh& m, double x) {

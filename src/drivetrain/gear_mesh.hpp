@@ -10,6 +10,8 @@ namespace antservo::drivetrain {
 ///     T = k (deflection -/+ clearance/2) + c d(deflection)/dt,
 /// clamped so that a separating contact never pulls (T keeps the sign of the
 /// overtravel): the torque the reducer applies to the bullgear, N m.
+/// A clearance of 0 means a permanently engaged mesh: the linear spring and damper
+/// T = k x + c dx/dt, which may pull, and is never open.
 struct GearMesh {
   double stiffness = 0.0;        ///< N m/rad (K_G/4 per reducer)
   double clearance = 0.0;        ///< total backlash beta, rad at the motor shaft
@@ -20,6 +22,8 @@ enum class MeshContact { Negative = -1, Open = 0, Positive = 1 };
 
 MeshContact mesh_contact(const GearMesh& m, double deflection);
 double mesh_torque(const GearMesh& m, double deflection, double deflection_rate);
+/// The elastic part of mesh_torque (no damping): k times the overtravel.
+double mesh_elastic_torque(const GearMesh& m, double deflection);
 /// Elastic energy stored in the mesh, J.
 double mesh_energy(const GearMesh& m, double deflection);
 /// Signed distance to the nearer contact edge (zero at contact change), for event location:

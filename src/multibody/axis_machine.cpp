@@ -89,22 +89,12 @@ struct AxisMachine::Impl {
   double control_deflection_rate(int k, const SimTK::State& s) const { return mu(rotors[k], s) - mu(reducers[k], s); }
   /// Torque the rotor applies to the reducer through the control-motor mesh.
   double control_torque(int k, const SimTK::State& s) const {
-    const double x = control_deflection(k, s), xd = control_deflection_rate(k, s);
-    if (control_mesh.clearance > 0.0) return drivetrain::mesh_torque(control_mesh, x, xd);
-    return control_mesh.stiffness * x + control_mesh.contact_damping * xd;
+    return drivetrain::mesh_torque(control_mesh, control_deflection(k, s), control_deflection_rate(k, s));
   }
   double control_elastic(int k, const SimTK::State& s) const {
-    const double x = control_deflection(k, s);
-    if (control_mesh.clearance > 0.0)
-      return drivetrain::mesh_torque(control_mesh, x, 0.0) == 0.0 ? 0.0
-                                                                  : control_mesh.stiffness * (x - std::copysign(0.5 * control_mesh.clearance, x));
-    return control_mesh.stiffness * x;
+    return drivetrain::mesh_elastic_torque(control_mesh, control_deflection(k, s));
   }
-  double control_energy(int k, const SimTK::State& s) const {
-    const double x = control_deflection(k, s);
-    if (control_mesh.clearance > 0.0) return drivetrain::mesh_energy(control_mesh, x);
-    return 0.5 * control_mesh.stiffness * x * x;
-  }
+  double control_energy(int k, const SimTK::State& s) const { return drivetrain::mesh_energy(control_mesh, control_deflection(k, s)); }
   double encoder_angle(const SimTK::State& s) const { return q(bull, s) - housing_q(s); }
   double encoder_rate(const SimTK::State& s) const { return u(bull, s) - housing_u(s); }
   double rate_command(const SimTK::State& s) const {
@@ -154,21 +144,12 @@ struct AxisMachine::Impl {
   }
   double deflection(int k, const SimTK::State& s) const { return mq(reducers[k], s) + housing_q(s) - q(bull, s); }
   double deflection_rate(int k, const SimTK::State& s) const { return mu(reducers[k], s) + housing_u(s) - u(bull, s); }
+  // Output meshes: with backlash off the clearance is 0, a permanently engaged spring.
   double mesh_torque(int k, const SimTK::State& s) const {
-    const double x = deflection(k, s), xd = deflection_rate(k, s);
-    if (p.options.backlash) return drivetrain::mesh_torque(mesh, x, xd);
-    return mesh.stiffness * x + mesh.contact_damping * xd;  // permanently engaged, linear
+    return drivetrain::mesh_torque(mesh, deflection(k, s), deflection_rate(k, s));
   }
-  double mesh_elastic(int k, const SimTK::State& s) const {
-    const double x = deflection(k, s);
-    if (p.options.backlash) return drivetrain::mesh_torque(mesh, x, 0.0) == 0.0 ? 0.0 : mesh.stiffness * (x - std::copysign(0.5 * mesh.clearance, x));
-    return mesh.stiffness * x;
-  }
-  double mesh_energy(int k, const SimTK::State& s) const {
-    const double x = deflection(k, s);
-    if (p.options.backlash) return drivetrain::mesh_energy(mesh, x);
-    return 0.5 * mesh.stiffness * x * x;
-  }
+  double mesh_elastic(int k, const SimTK::State& s) const { return drivetrain::mesh_elastic_torque(mesh, deflection(k, s)); }
+  double mesh_energy(int k, const SimTK::State& s) const { return drivetrain::mesh_energy(mesh, deflection(k, s)); }
   double wind(const SimTK::State& s) const { return in.wind_torque ? in.wind_torque(s.getTime()) : 0.0; }
 };
 
@@ -427,15 +408,12 @@ MachineSample AxisMachine::sample(const SimTK::State& s) const {
   o.saturated = std::abs(o.valve_current_demand) > m.p.drive.valve.current_limit;
   for (int k = 0; k < kReducers; ++k) {
     o.mesh_deflection[k] = m.deflection(k, s);
-    o.mesh_contact[k] = m.p.options.backlash ? static_cast<int>(drivetrain::mesh_contact(m.mesh, o.mesh_deflection[k]))
-                                             : (o.mesh_deflection[k] >= 0 ? 1 : -1);
+    o.mesh_contact[k] = static_cast<int>(drivetrain::mesh_contact(m.mesh, o.mesh_deflection[k]));
     o.mesh_torque[k] = m.mesh_torque(k, s);
     o.countertorque[k] = m.countertorque(k, s);
     if (m.has_rotors) {
       o.control_mesh_deflection[k] = m.control_deflection(k, s);
-      o.control_mesh_contact[k] = m.control_mesh.clearance > 0.0
-                                      ? static_cast<int>(drivetrain::mesh_contact(m.control_mesh, o.control_mesh_deflection[k]))
-                                      : (o.control_mesh_deflection[k] >= 0 ? 1 : -1);
+      o.control_mesh_contact[k] = static_cast<int>(drivetrain::mesh_contact(m.control_mesh, o.control_mesh_deflection[k]));
     }
   }
   o.wind_torque = m.wind(s);

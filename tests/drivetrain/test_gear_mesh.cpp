@@ -36,3 +36,15 @@ TEST(GearMesh, CountertorqueCancelsOnTheBullgear) {
   EXPECT_DOUBLE_EQ(torque_bias(p, -40.0), 24.0);
   EXPECT_DOUBLE_EQ(torque_bias(p, 400.0), 50.0);
 }
+
+TEST(GearMesh, ZeroClearanceIsAPermanentlyEngagedSpring) {
+  const GearMesh m{100.0, 0.0, 3.0};
+  EXPECT_DOUBLE_EQ(mesh_torque(m, 0.01, -10.0), 1.0 - 30.0);  // may pull: no clamp
+  EXPECT_DOUBLE_EQ(mesh_elastic_torque(m, -0.01), -1.0);
+  EXPECT_DOUBLE_EQ(mesh_energy(m, 0.01), 0.5 * 100.0 * 1e-4);
+  EXPECT_EQ(mesh_contact(m, 0.0), MeshContact::Positive);
+  EXPECT_EQ(mesh_contact(m, -1e-9), MeshContact::Negative);
+  const GearMesh b{100.0, 0.02, 3.0};
+  EXPECT_DOUBLE_EQ(mesh_elastic_torque(b, 0.03), 100.0 * 0.02);
+  EXPECT_EQ(mesh_elastic_torque(b, 0.005), 0.0);
+}
