@@ -112,16 +112,17 @@ struct AxisMachine::Impl {
   /// The rate loop's input r: the commanded rate times the feedback network's DC gain
   /// B(0) = feedback_zero/feedback_pole, so that a commanded rate is the steady rate
   /// (the closed loop's DC gain is about 1/B(0) from r).
-  double loop_input(const SimTK::State& s) const {
-    return rate_command(s) * p.axis.rate_loop.feedback_zero / p.axis.rate_loop.feedback_pole;
+  double loop_input(double commanded_rate) const {
+    return commanded_rate * p.axis.rate_loop.feedback_zero / p.axis.rate_loop.feedback_pole;
   }
   /// Valve current demand from the rate loop: omega_m^2 u = K_r (r - x3) + xM + xM+1, i = u V / K_q.
-  double current_demand(const SimTK::State& s) const {
+  double current_demand(double r, double tach, const SimTK::Vector& zz) const {
     const auto& ax = p.axis;
-    const SimTK::Vector& zz = z(s);
-    const double wm2 = ax.omega_m * ax.omega_m;
-    const double drive = ax.K_r * (loop_input(s) - tachometer(s)) + zz[kXM] + zz[kXM1];
-    return drive / wm2 * V / K_q;
+    const double drive = ax.K_r * (r - tach) + zz[kXM] + zz[kXM1];
+    return drive / (ax.omega_m * ax.omega_m) * V / K_q;
+  }
+  double current_demand(const SimTK::State& s) const {
+    return current_demand(loop_input(rate_command(s)), tachometer(s), z(s));
   }
   /// The current the valve acts on: the limited demand, or the spool state of a
   /// first-order valve when a bandwidth is set.
@@ -239,18 +240,20 @@ class ControlGuts : public SimTK::Subsystem::Guts {
     const auto& ax = m.p.axis;
     const SimTK::Vector& z = getZ(s);
     SimTK::Vector& zd = updZDot(s);
-    const double tach = m.tachometer(s), r = m.loop_input(s);
-    const double i = m.valve_current(s);
-    const hydraulics::PortFlows q = m.valve_flows(i, z[kPA], z[kPB]);
+    // The command, the tachometer and the valve demand once per evaluation.
+    const double commanded = m.rate_command(s), tach = m.tachometer(s), r = m.loop_input(commanded);
+    const double limited = hydraulics::limit_current(m.current_demand(r, tach, z), m.p.drive.valve.current_limit);
     const double wv = 2.0 * SimTK::Pi * m.p.options.valve_bandwidth_hz;
-    zd[kValve] = wv > 0.0 ? wv * (hydraulics::limit_current(m.current_demand(s), m.p.drive.valve.current_limit) - z[kValve]) : 0.0;
+    const double i = wv > 0.0 ? z[kValve] : limited;
+    const hydraulics::PortFlows q = m.valve_flows(i, z[kPA], z[kPB]);
+    zd[kValve] = wv > 0.0 ? wv * (limited - z[kValve]) : 0.0;
     const hydraulics::PressureRates pr = hydraulics::line_pressure_rates(m.line, m.V, q, tach, z[kPA], z[kPB]);
     zd[kPA] = pr.dP_A;
     zd[kPB] = pr.dP_B;
     const auto& rl = ax.rate_loop;
     zd[kXM] = -ax.K_r * (rl.feedback_zero - rl.feedback_pole) * tach - rl.feedback_pole * z[kXM];
     zd[kXM1] = (rl.forward_zero - rl.forward_pole) * (ax.K_r * (r - tach) + z[kXM]) - rl.forward_pole * z[kXM1];
-    zd[kCommandAngle] = m.in.position_command ? 0.0 : m.rate_command(s);
+    zd[kCommandAngle] = m.in.position_command ? 0.0 : commanded;
     // Power bookkeeping.
     const double Th = hydraulics::motor_torque(m.V / kReducers, z[kPA], z[kPB]);
     const double wind_power = m.wind(s) * m.u(m.bull, s);

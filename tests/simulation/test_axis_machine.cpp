@@ -114,22 +114,26 @@ multibody::MachineOptions backlash_options(double P_ct_psi) {
 }  // namespace
 
 TEST(AxisMachine, EnergyBalanceWithBacklashAndSaturation) {
-  // Sqrt orifice, backlash, a wind step that opens meshes, and a rate step that saturates.
-  const auto params = multibody::machine_parameters(model::load_model("dsn70m-elevation"), {}, hydraulics::DriveDesign{},
-                                                    backlash_options(1000));
-  multibody::MachineInputs in;
-  in.rate_command = [](double t) { return t < 0.5 ? 0.0 : 200.0; };
-  in.wind_torque = [](double t) { return t < 1.0 ? 0.0 : 60.0; };
-  const SimRun r = run(params, in, 3.0);
-  ASSERT_TRUE(r.result.completed) << r.result.stop_reason;
-  const auto& first = r.samples.front();
-  const auto& last = r.samples.back();
-  ASSERT_GT(last.energy_throughput, 0.0);
-  double worst = 0.0;
-  for (const auto& s : r.samples) worst = std::max(worst, std::abs(s.energy_residual(first)));
-  EXPECT_LT(worst, 1e-6 * last.energy_throughput) << "throughput " << last.energy_throughput << " J";
-  EXPECT_GT(r.result.stats.saturation_entries, 0);
-  EXPECT_GT(r.result.stats.backlash_openings, 0);
+  // Sqrt orifice, backlash, a wind step that opens meshes, and a rate step that
+  // saturates; with and without the housing-acceleration term.
+  for (bool housing : {false, true}) {
+    auto o = backlash_options(1000);
+    o.housing_acceleration = housing;
+    const auto params = multibody::machine_parameters(model::load_model("dsn70m-elevation"), {}, hydraulics::DriveDesign{}, o);
+    multibody::MachineInputs in;
+    in.rate_command = [](double t) { return t < 0.5 ? 0.0 : 200.0; };
+    in.wind_torque = [](double t) { return t < 1.0 ? 0.0 : 60.0; };
+    const SimRun r = run(params, in, 3.0);
+    ASSERT_TRUE(r.result.completed) << r.result.stop_reason;
+    const auto& first = r.samples.front();
+    const auto& last = r.samples.back();
+    ASSERT_GT(last.energy_throughput, 0.0);
+    double worst = 0.0;
+    for (const auto& s : r.samples) worst = std::max(worst, std::abs(s.energy_residual(first)));
+    EXPECT_LT(worst, 1e-6 * last.energy_throughput) << "housing " << housing << ", throughput " << last.energy_throughput << " J";
+    EXPECT_GT(r.result.stats.saturation_entries, 0) << "housing " << housing;
+    EXPECT_GT(r.result.stats.backlash_openings, 0) << "housing " << housing;
+  }
 }
 
 TEST(AxisMachine, CvodeAndSimbodyIntegratorAgreeInOneProcess) {
@@ -356,16 +360,3 @@ TEST(AxisMachine, HousingAccelerationTermMovesThePolesByOrderJmOverNrJA1) {
   for (double e : off.relative_error) EXPECT_LT(e, 1e-6);  // off: the report's model exactly
 }
 
-TEST(AxisMachine, HousingAccelerationKeepsTheEnergyBalance) {
-  auto o = backlash_options(1000);
-  o.housing_acceleration = true;
-  const auto params = multibody::machine_parameters(model::load_model("dsn70m-elevation"), {}, hydraulics::DriveDesign{}, o);
-  multibody::MachineInputs in;
-  in.rate_command = [](double t) { return t < 0.5 ? 0.0 : 150.0; };
-  in.wind_torque = [](double t) { return t < 1.0 ? 0.0 : 60.0; };
-  const SimRun r = run(params, in, 3.0);
-  ASSERT_TRUE(r.result.completed) << r.result.stop_reason;
-  const auto& last = r.samples.back();
-  EXPECT_LT(std::abs(last.energy_residual(r.samples.front())), 1e-6 * last.energy_throughput);
-  EXPECT_GT(r.result.stats.backlash_openings, 0);
-}
