@@ -19,7 +19,8 @@ namespace antservo::cli {
 namespace {
 const char* const kHelp =
     "usage: antservo simulate SCENARIO.yaml [--set KEY=VALUE]... [--out DIR]\n"
-    "                         [--integrator cvode|simbody-rkm|simbody-cpodes]\n\n"
+    "                         [--integrator cvode|simbody-rkm|simbody-cpodes]\n"
+    "                         [--derivative direct|simbody-realize]\n\n"
     "Runs the nonlinear machine (Simbody bodies, hydraulic and gear-mesh force elements,\n"
     "integrated by SUNDIALS CVODE with event location, or by a Simbody integrator) over\n"
     "a scenario (config/scenarios/*.yaml) and writes to DIR (default out/<scenario name>):\n"
@@ -35,7 +36,10 @@ const char* const kHelp =
     "options:\n"
     "  --set KEY=VALUE      override a scenario key (dotted, VALUE as YAML)\n"
     "  --out DIR            output folder\n"
-    "  --integrator I       override the scenario's integrator\n";
+    "  --integrator I       override the scenario's integrator\n"
+    "  --derivative D       CVODE's right-hand side: direct (default: the force code with\n"
+    "                       Simbody's constant M^-1) or simbody-realize (a Simbody\n"
+    "                       realization per evaluation); the two agree to rounding\n";
 
 void make_dirs(const std::string& dir) {
   std::string cur;
@@ -58,7 +62,7 @@ struct Summary {
 }  // namespace
 
 int run_simulate(int argc, char** argv) {
-  const Arguments args = parse(argc, argv, 2, {"--set", "--out", "--integrator"});
+  const Arguments args = parse(argc, argv, 2, {"--set", "--out", "--integrator", "--derivative"});
   if (args.help) {
     std::cout << kHelp;
     return kExitOk;
@@ -70,6 +74,13 @@ int run_simulate(int argc, char** argv) {
       sc.simulation.integrator = simulation::parse_integrator(args.get("--integrator", ""));
     } catch (const std::invalid_argument& e) {
       throw UsageError(std::string("--integrator: ") + e.what());
+    }
+  }
+  if (args.has("--derivative")) {
+    try {
+      sc.simulation.derivative = simulation::parse_derivative_path(args.get("--derivative", ""));
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--derivative: ") + e.what());
     }
   }
   const multibody::MachineParameters params = simulation::machine_parameters(sc);
@@ -149,7 +160,8 @@ int run_simulate(int argc, char** argv) {
     report::JsonWriter w(js);
     const double n = std::max<long>(sum.n, 1);
     w.begin_object().field("scenario", sc.name).field("file", sc.file).field("model", sc.model.name);
-    w.field("integrator", simulation::to_string(sc.simulation.integrator)).field("completed", res.completed);
+    w.field("integrator", simulation::to_string(sc.simulation.integrator))
+        .field("derivative", simulation::to_string(sc.simulation.derivative)).field("completed", res.completed);
     w.field("end_time_s", res.end_time).field("duration_s", sc.simulation.duration);
     if (!res.completed) w.field("stop_reason", res.stop_reason);
     w.field("units", "angles mdeg at the axis, pressure psi, current mA, energy J");

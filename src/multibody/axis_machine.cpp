@@ -11,6 +11,13 @@ namespace antservo::multibody {
 namespace {
 constexpr int kReducers = 4;
 constexpr std::array<int, 4> kCountertorqueSign = {+1, +1, -1, -1};
+/// The machine's state as the force code reads it: time and the system's Y = (q, u, z),
+/// whether it comes from a SimTK::State or straight from an integrator's vector.
+struct View {
+  double t;
+  const double* y;
+};
+View view(const SimTK::State& s) { return {s.getTime(), &s.getY()[0]}; }
 enum Z { kPA = 0, kPB, kXM, kXM1, kCommandAngle, kHydraulicWork, kDissipated, kExternalWork, kThroughput, kValve, kZCount };
 }  // namespace
 
@@ -37,14 +44,19 @@ struct AxisMachine::Impl {
   Impl(const MachineParameters& params, MachineInputs inputs)
       : p(params), in(std::move(inputs)), matter(system), forces(system) {}
 
-  const SimTK::Vector& z(const SimTK::State& s) const { return s.getZ(control_index); }
+  const double* z(const View& s) const { return s.y + z_start; }
   // Each pin's q and u index in the system's state, found once: MobilizedBody::getOneQ
   // looks the matter subsystem up (dynamic_cast) on every call, and the root
   // functions need no realization at all.
   std::vector<int> q_index, u_index;  // by MobilizedBodyIndex, into the system's Y
   std::vector<int> mobility_index;     // by MobilizedBodyIndex, into the matter's mobility forces
+  int z_start = 0, n_q = 0, n_u = 0, n_y = 0;  // the control subsystem's first Z entry in Y; sizes
   void index_states() {
     const SimTK::State& s = system.getDefaultState();
+    z_start = s.getZStart() + s.getZStart(control_index);
+    n_q = s.getNQ();
+    n_u = s.getNU();
+    n_y = s.getNY();
     const int nb = matter.getNumBodies();
     q_index.assign(static_cast<std::size_t>(nb), -1);
     u_index.assign(static_cast<std::size_t>(nb), -1);
@@ -59,13 +71,13 @@ struct AxisMachine::Impl {
   }
   /// Adds a torque on body b's pin to the mobility forces (MobilizedBody::applyOneMobilityForce
   /// without its per-call subsystem lookup).
-  void apply(const SimTK::MobilizedBody& b, double torque, SimTK::Vector& mobility) const {
+  void apply(const SimTK::MobilizedBody& b, double torque, double* mobility) const {
     mobility[mobility_index[b.getMobilizedBodyIndex()]] += torque;
   }
-  double q(const SimTK::MobilizedBody& b, const SimTK::State& s) const { return s.getY()[q_index[b.getMobilizedBodyIndex()]]; }
-  double u(const SimTK::MobilizedBody& b, const SimTK::State& s) const { return s.getY()[u_index[b.getMobilizedBodyIndex()]]; }
-  double housing_q(const SimTK::State& s) const { return has_alidade ? q(A1, s) : 0.0; }
-  double housing_u(const SimTK::State& s) const { return has_alidade ? u(A1, s) : 0.0; }
+  double q(const SimTK::MobilizedBody& b, const View& s) const { return s.y[q_index[b.getMobilizedBodyIndex()]]; }
+  double u(const SimTK::MobilizedBody& b, const View& s) const { return s.y[u_index[b.getMobilizedBodyIndex()]]; }
+  double housing_q(const View& s) const { return has_alidade ? q(A1, s) : 0.0; }
+  double housing_u(const View& s) const { return has_alidade ? u(A1, s) : 0.0; }
 
   /// The body the hydraulic motor turns: the control-motor rotor when modeled.
   const SimTK::MobilizedBody& motor(int k) const { return has_rotors ? rotors[k] : reducers[k]; }
@@ -73,32 +85,32 @@ struct AxisMachine::Impl {
   // housing theta_M = q + c theta_A1, c = 1 - 1/N_r when they are pins on J_A1
   // (housing acceleration kept), c = 0 when they are pins to ground.
   double housing_coupling = 0.0;
-  double mq(const SimTK::MobilizedBody& b, const SimTK::State& s) const { return q(b, s) + housing_coupling * housing_q(s); }
-  double mu(const SimTK::MobilizedBody& b, const SimTK::State& s) const { return u(b, s) + housing_coupling * housing_u(s); }
+  double mq(const SimTK::MobilizedBody& b, const View& s) const { return q(b, s) + housing_coupling * housing_q(s); }
+  double mu(const SimTK::MobilizedBody& b, const View& s) const { return u(b, s) + housing_coupling * housing_u(s); }
   /// A torque on theta_M: T on the body's own mobility and c T on J_A1 (virtual work).
-  void apply_motor(const SimTK::MobilizedBody& b, double torque, SimTK::Vector& mobility) const {
+  void apply_motor(const SimTK::MobilizedBody& b, double torque, double* mobility) const {
     apply(b, torque, mobility);
     if (housing_coupling != 0.0) apply(A1, housing_coupling * torque, mobility);
   }
-  double tachometer(const SimTK::State& s) const {
+  double tachometer(const View& s) const {
     double t = 0.0;
     for (int k = 0; k < kReducers; ++k) t += mu(motor(k), s);
     return t / kReducers;
   }
-  double control_deflection(int k, const SimTK::State& s) const { return mq(rotors[k], s) - mq(reducers[k], s); }
-  double control_deflection_rate(int k, const SimTK::State& s) const { return mu(rotors[k], s) - mu(reducers[k], s); }
+  double control_deflection(int k, const View& s) const { return mq(rotors[k], s) - mq(reducers[k], s); }
+  double control_deflection_rate(int k, const View& s) const { return mu(rotors[k], s) - mu(reducers[k], s); }
   /// Torque the rotor applies to the reducer through the control-motor mesh.
-  double control_torque(int k, const SimTK::State& s) const {
+  double control_torque(int k, const View& s) const {
     return drivetrain::mesh_torque(control_mesh, control_deflection(k, s), control_deflection_rate(k, s));
   }
-  double control_elastic(int k, const SimTK::State& s) const {
+  double control_elastic(int k, const View& s) const {
     return drivetrain::mesh_elastic_torque(control_mesh, control_deflection(k, s));
   }
-  double control_energy(int k, const SimTK::State& s) const { return drivetrain::mesh_energy(control_mesh, control_deflection(k, s)); }
-  double encoder_angle(const SimTK::State& s) const { return q(bull, s) - housing_q(s); }
-  double encoder_rate(const SimTK::State& s) const { return u(bull, s) - housing_u(s); }
-  double rate_command(const SimTK::State& s) const {
-    const double t = s.getTime();
+  double control_energy(int k, const View& s) const { return drivetrain::mesh_energy(control_mesh, control_deflection(k, s)); }
+  double encoder_angle(const View& s) const { return q(bull, s) - housing_q(s); }
+  double encoder_rate(const View& s) const { return u(bull, s) - housing_u(s); }
+  double rate_command(const View& s) const {
+    const double t = s.t;
     double r = 0.0;
     if (in.position_command) {
       r = p.options.position_gain * (in.position_command(t) - encoder_angle(s));
@@ -116,24 +128,24 @@ struct AxisMachine::Impl {
     return commanded_rate * p.axis.rate_loop.feedback_zero / p.axis.rate_loop.feedback_pole;
   }
   /// Valve current demand from the rate loop: omega_m^2 u = K_r (r - x3) + xM + xM+1, i = u V / K_q.
-  double current_demand(double r, double tach, const SimTK::Vector& zz) const {
+  double current_demand(double r, double tach, const double* zz) const {
     const auto& ax = p.axis;
     const double drive = ax.K_r * (r - tach) + zz[kXM] + zz[kXM1];
     return drive / (ax.omega_m * ax.omega_m) * V / K_q;
   }
-  double current_demand(const SimTK::State& s) const {
+  double current_demand(const View& s) const {
     return current_demand(loop_input(rate_command(s)), tachometer(s), z(s));
   }
   /// The current the valve acts on: the limited demand, or the spool state of a
   /// first-order valve when a bandwidth is set.
-  double valve_current(const SimTK::State& s) const {
+  double valve_current(const View& s) const {
     if (p.options.valve_bandwidth_hz > 0.0) return z(s)[kValve];
     return hydraulics::limit_current(current_demand(s), p.drive.valve.current_limit);
   }
   /// Countertorque on reducer k: +-P_ct V_ct, or the torque-bias profile of the drive's load share.
-  double countertorque(int k, const SimTK::State& s) const {
+  double countertorque(int k, const View& s) const {
     if (!p.options.torque_bias) return kCountertorqueSign[k] * T_ct;
-    const SimTK::Vector& zz = z(s);
+    const double* zz = z(s);
     const double share = hydraulics::motor_torque(V / kReducers, zz[kPA], zz[kPB]);
     return kCountertorqueSign[k] * drivetrain::torque_bias(p.options.torque_bias_profile, share);
   }
@@ -143,15 +155,129 @@ struct AxisMachine::Impl {
       return {K_q * i - k_e * (PA - P_mid), -K_q * i - k_e * (PB - P_mid)};
     return hydraulics::servovalve_flows(p.drive.valve, i, PA, PB);
   }
-  double deflection(int k, const SimTK::State& s) const { return mq(reducers[k], s) + housing_q(s) - q(bull, s); }
-  double deflection_rate(int k, const SimTK::State& s) const { return mu(reducers[k], s) + housing_u(s) - u(bull, s); }
+  double deflection(int k, const View& s) const { return mq(reducers[k], s) + housing_q(s) - q(bull, s); }
+  double deflection_rate(int k, const View& s) const { return mu(reducers[k], s) + housing_u(s) - u(bull, s); }
   // Output meshes: with backlash off the clearance is 0, a permanently engaged spring.
-  double mesh_torque(int k, const SimTK::State& s) const {
+  double mesh_torque(int k, const View& s) const {
     return drivetrain::mesh_torque(mesh, deflection(k, s), deflection_rate(k, s));
   }
-  double mesh_elastic(int k, const SimTK::State& s) const { return drivetrain::mesh_elastic_torque(mesh, deflection(k, s)); }
-  double mesh_energy(int k, const SimTK::State& s) const { return drivetrain::mesh_energy(mesh, deflection(k, s)); }
-  double wind(const SimTK::State& s) const { return in.wind_torque ? in.wind_torque(s.getTime()) : 0.0; }
+  double mesh_elastic(int k, const View& s) const { return drivetrain::mesh_elastic_torque(mesh, deflection(k, s)); }
+  double mesh_energy(int k, const View& s) const { return drivetrain::mesh_energy(mesh, deflection(k, s)); }
+  double wind(const View& s) const { return in.wind_torque ? in.wind_torque(s.t) : 0.0; }
+  // The governing equations, written once over a View: the Simbody force element and
+  // subsystem below are thin adapters over these, and derivative() calls them directly.
+
+  /// Mobility forces (generalized torques, N m, indexed like the matter's u) of every
+  /// force element; adds into `mobility`.
+  void mobility_forces(const View& s, double* mobility) const {
+    const auto& ax = p.axis;
+    const double qB = q(bull, s), uB = u(bull, s);
+    double TB = wind(s);
+    for (std::size_t i = 0; i < modes.size(); ++i) {
+      const double T = -ax.K[i] * (q(modes[i], s) - qB) - ax.D[i] * (u(modes[i], s) - uB);
+      apply(modes[i], T, mobility);
+      TB -= T;
+    }
+    double TA1 = 0.0;
+    if (has_alidade) {
+      const double q1 = q(A1, s), q2 = q(A2, s);
+      const double T12 = -ax.K_A1 * (q1 - q2);
+      TA1 += T12;
+      apply(A2, -T12 - ax.K_A2 * q2, mobility);
+    }
+    const double* zz = z(s);
+    const double Th = hydraulics::motor_torque(V / kReducers, zz[kPA], zz[kPB]);
+    for (int k = 0; k < kReducers; ++k) {
+      const double T = mesh_torque(k, s);
+      if (has_rotors) {
+        const double Tc = control_torque(k, s);
+        apply_motor(rotors[k], Th - Tc, mobility);
+        apply_motor(reducers[k], -T + Tc + countertorque(k, s), mobility);
+      } else {
+        apply_motor(reducers[k], -T + Th + countertorque(k, s), mobility);
+      }
+      TA1 -= T;
+      TB += T;
+    }
+    if (has_alidade) apply(A1, TA1, mobility);
+    apply(bull, TB, mobility);
+  }
+  /// Potential energy of the springs and meshes, J.
+  double potential_energy(const View& s) const {
+    const auto& ax = p.axis;
+    const double qB = q(bull, s);
+    double e = 0.0;
+    for (std::size_t i = 0; i < modes.size(); ++i) {
+      const double d = q(modes[i], s) - qB;
+      e += 0.5 * ax.K[i] * d * d;
+    }
+    if (has_alidade) {
+      const double q1 = q(A1, s), q2 = q(A2, s);
+      e += 0.5 * ax.K_A1 * (q1 - q2) * (q1 - q2) + 0.5 * ax.K_A2 * q2 * q2;
+    }
+    for (int k = 0; k < kReducers; ++k) {
+      e += mesh_energy(k, s);
+      if (has_rotors) e += control_energy(k, s);
+    }
+    return e;
+  }
+  /// Z-state rates: line pressures, rate-loop networks, command integral, valve spool,
+  /// and the power bookkeeping (hydraulic, dissipated, external, gross).
+  void control_rates(const View& s, double* zd) const {
+    const auto& ax = p.axis;
+    const double* zz = z(s);
+    // The command, the tachometer and the valve demand once per evaluation.
+    const double commanded = rate_command(s), tach = tachometer(s), r = loop_input(commanded);
+    const double limited = hydraulics::limit_current(current_demand(r, tach, zz), p.drive.valve.current_limit);
+    const double wv = 2.0 * SimTK::Pi * p.options.valve_bandwidth_hz;
+    const double i = wv > 0.0 ? zz[kValve] : limited;
+    const hydraulics::PortFlows flows = valve_flows(i, zz[kPA], zz[kPB]);
+    zd[kValve] = wv > 0.0 ? wv * (limited - zz[kValve]) : 0.0;
+    const hydraulics::PressureRates pr = hydraulics::line_pressure_rates(line, V, flows, tach, zz[kPA], zz[kPB]);
+    zd[kPA] = pr.dP_A;
+    zd[kPB] = pr.dP_B;
+    const auto& rl = ax.rate_loop;
+    zd[kXM] = -ax.K_r * (rl.feedback_zero - rl.feedback_pole) * tach - rl.feedback_pole * zz[kXM];
+    zd[kXM1] = (rl.forward_zero - rl.forward_pole) * (ax.K_r * (r - tach) + zz[kXM]) - rl.forward_pole * zz[kXM1];
+    zd[kCommandAngle] = in.position_command ? 0.0 : commanded;
+    // Power bookkeeping.
+    const double Th = hydraulics::motor_torque(V / kReducers, zz[kPA], zz[kPB]);
+    const double wind_power = wind(s) * u(bull, s);
+    double hyd = 0.0, ext = wind_power, diss = 0.0, gross = std::abs(wind_power);
+    for (int k = 0; k < kReducers; ++k) {
+      const double wm = mu(motor(k), s), wr = mu(reducers[k], s);
+      hyd += Th * wm;
+      const double Tc = countertorque(k, s);
+      ext += Tc * wr;
+      gross += std::abs(Th * wm) + std::abs(Tc * wr);
+      diss += (mesh_torque(k, s) - mesh_elastic(k, s)) * deflection_rate(k, s);
+      if (has_rotors) diss += (control_torque(k, s) - control_elastic(k, s)) * control_deflection_rate(k, s);
+    }
+    for (std::size_t j = 0; j < modes.size(); ++j) {
+      const double du = u(modes[j], s) - u(bull, s);
+      diss += ax.D[j] * du * du;
+    }
+    zd[kHydraulicWork] = hyd;
+    zd[kDissipated] = diss;
+    zd[kExternalWork] = ext;
+    zd[kThroughput] = gross + diss;
+  }
+
+  // The mass matrix. Every mobilizer is a pin about the one common axis and every
+  // body's centre of mass lies on it, so M does not depend on q and there are no
+  // velocity (Coriolis, gyroscopic) terms: M u' = f exactly. M and its inverse are
+  // taken from Simbody (calcM, calcMInv) once, at construction.
+  std::vector<double> M, M_inv;  // n_u x n_u, row-major
+  double kinetic_energy(const View& s) const {
+    const double* u0 = s.y + n_q;
+    double e = 0.0;
+    for (int i = 0; i < n_u; ++i) {
+      double r = 0.0;
+      for (int j = 0; j < n_u; ++j) r += M[static_cast<std::size_t>(i * n_u + j)] * u0[j];
+      e += u0[i] * r;
+    }
+    return 0.5 * e;
+  }
 };
 
 namespace {
@@ -168,58 +294,11 @@ class AxisForce : public SimTK::Force::Custom::Implementation {
   explicit AxisForce(const AxisMachine::Impl* m) : m_(m) {}
   void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>&, SimTK::Vector_<SimTK::Vec3>&,
                  SimTK::Vector& mobility) const override {
-    const AxisMachine::Impl& m = *m_;
-    const auto& ax = m.p.axis;
-    const double qB = m.q(m.bull, s), uB = m.u(m.bull, s);
-    double TB = m.wind(s);
-    for (std::size_t i = 0; i < m.modes.size(); ++i) {
-      const double T = -ax.K[i] * (m.q(m.modes[i], s) - qB) - ax.D[i] * (m.u(m.modes[i], s) - uB);
-      m.apply(m.modes[i], T, mobility);
-      TB -= T;
-    }
-    double TA1 = 0.0;
-    if (m.has_alidade) {
-      const double q1 = m.q(m.A1, s), q2 = m.q(m.A2, s);
-      const double T12 = -ax.K_A1 * (q1 - q2);
-      TA1 += T12;
-      m.apply(m.A2, -T12 - ax.K_A2 * q2, mobility);
-    }
-    const SimTK::Vector& z = m.z(s);
-    const double Th = hydraulics::motor_torque(m.V / kReducers, z[kPA], z[kPB]);
-    for (int k = 0; k < kReducers; ++k) {
-      const double T = m.mesh_torque(k, s);
-      if (m.has_rotors) {
-        const double Tc = m.control_torque(k, s);
-        m.apply_motor(m.rotors[k], Th - Tc, mobility);
-        m.apply_motor(m.reducers[k], -T + Tc + m.countertorque(k, s), mobility);
-      } else {
-        m.apply_motor(m.reducers[k], -T + Th + m.countertorque(k, s), mobility);
-      }
-      TA1 -= T;
-      TB += T;
-    }
-    if (m.has_alidade) m.apply(m.A1, TA1, mobility);
-    m.apply(m.bull, TB, mobility);
+    std::vector<double> f(static_cast<std::size_t>(m_->n_u), 0.0);
+    m_->mobility_forces(view(s), f.data());
+    for (int i = 0; i < m_->n_u; ++i) mobility[i] += f[static_cast<std::size_t>(i)];
   }
-  SimTK::Real calcPotentialEnergy(const SimTK::State& s) const override {
-    const AxisMachine::Impl& m = *m_;
-    const auto& ax = m.p.axis;
-    const double qB = m.q(m.bull, s);
-    double e = 0.0;
-    for (std::size_t i = 0; i < m.modes.size(); ++i) {
-      const double d = m.q(m.modes[i], s) - qB;
-      e += 0.5 * ax.K[i] * d * d;
-    }
-    if (m.has_alidade) {
-      const double q1 = m.q(m.A1, s), q2 = m.q(m.A2, s);
-      e += 0.5 * ax.K_A1 * (q1 - q2) * (q1 - q2) + 0.5 * ax.K_A2 * q2 * q2;
-    }
-    for (int k = 0; k < kReducers; ++k) {
-      e += m.mesh_energy(k, s);
-      if (m.has_rotors) e += m.control_energy(k, s);
-    }
-    return e;
-  }
+  SimTK::Real calcPotentialEnergy(const SimTK::State& s) const override { return m_->potential_energy(view(s)); }
 
  private:
   const AxisMachine::Impl* m_;
@@ -236,45 +315,10 @@ class ControlGuts : public SimTK::Subsystem::Guts {
     return 0;
   }
   int realizeSubsystemAccelerationImpl(const SimTK::State& s) const override {
-    const AxisMachine::Impl& m = *m_;
-    const auto& ax = m.p.axis;
-    const SimTK::Vector& z = getZ(s);
-    SimTK::Vector& zd = updZDot(s);
-    // The command, the tachometer and the valve demand once per evaluation.
-    const double commanded = m.rate_command(s), tach = m.tachometer(s), r = m.loop_input(commanded);
-    const double limited = hydraulics::limit_current(m.current_demand(r, tach, z), m.p.drive.valve.current_limit);
-    const double wv = 2.0 * SimTK::Pi * m.p.options.valve_bandwidth_hz;
-    const double i = wv > 0.0 ? z[kValve] : limited;
-    const hydraulics::PortFlows q = m.valve_flows(i, z[kPA], z[kPB]);
-    zd[kValve] = wv > 0.0 ? wv * (limited - z[kValve]) : 0.0;
-    const hydraulics::PressureRates pr = hydraulics::line_pressure_rates(m.line, m.V, q, tach, z[kPA], z[kPB]);
-    zd[kPA] = pr.dP_A;
-    zd[kPB] = pr.dP_B;
-    const auto& rl = ax.rate_loop;
-    zd[kXM] = -ax.K_r * (rl.feedback_zero - rl.feedback_pole) * tach - rl.feedback_pole * z[kXM];
-    zd[kXM1] = (rl.forward_zero - rl.forward_pole) * (ax.K_r * (r - tach) + z[kXM]) - rl.forward_pole * z[kXM1];
-    zd[kCommandAngle] = m.in.position_command ? 0.0 : commanded;
-    // Power bookkeeping.
-    const double Th = hydraulics::motor_torque(m.V / kReducers, z[kPA], z[kPB]);
-    const double wind_power = m.wind(s) * m.u(m.bull, s);
-    double hyd = 0.0, ext = wind_power, diss = 0.0, gross = std::abs(wind_power);
-    for (int k = 0; k < kReducers; ++k) {
-      const double wm = m.mu(m.motor(k), s), wr = m.mu(m.reducers[k], s);
-      hyd += Th * wm;
-      const double Tc = m.countertorque(k, s);
-      ext += Tc * wr;
-      gross += std::abs(Th * wm) + std::abs(Tc * wr);
-      diss += (m.mesh_torque(k, s) - m.mesh_elastic(k, s)) * m.deflection_rate(k, s);
-      if (m.has_rotors) diss += (m.control_torque(k, s) - m.control_elastic(k, s)) * m.control_deflection_rate(k, s);
-    }
-    for (std::size_t j = 0; j < m.modes.size(); ++j) {
-      const double du = m.u(m.modes[j], s) - m.u(m.bull, s);
-      diss += ax.D[j] * du * du;
-    }
-    zd[kHydraulicWork] = hyd;
-    zd[kDissipated] = diss;
-    zd[kExternalWork] = ext;
-    zd[kThroughput] = gross + diss;
+    std::array<double, kZCount> zd{};
+    m_->control_rates(view(s), zd.data());
+    SimTK::Vector& out = updZDot(s);
+    for (int i = 0; i < kZCount; ++i) out[i] = zd[static_cast<std::size_t>(i)];
     return 0;
   }
 
@@ -359,6 +403,19 @@ AxisMachine::AxisMachine(const MachineParameters& params, MachineInputs inputs)
   m.system.realizeTopology();
   m.system.realizeModel(m.system.updDefaultState());
   m.index_states();
+  if (m.z_start + kZCount != m.n_y || m.n_q != m.n_u)
+    throw std::logic_error("AxisMachine: unexpected state layout (pins and one control subsystem expected)");
+  // M and M^-1 from Simbody, once (see Impl::M): constant for pins about one axis.
+  SimTK::State s0 = m.system.getDefaultState();
+  m.system.realize(s0, SimTK::Stage::Position);
+  SimTK::Matrix M, M_inv;
+  m.matter.calcM(s0, M);
+  m.matter.calcMInv(s0, M_inv);
+  for (int i = 0; i < m.n_u; ++i)
+    for (int j = 0; j < m.n_u; ++j) {
+      m.M.push_back(M(i, j));
+      m.M_inv.push_back(M_inv(i, j));
+    }
 }
 
 AxisMachine::~AxisMachine() = default;
@@ -386,12 +443,14 @@ SimTK::State AxisMachine::initial_state() const {
   return s;
 }
 
-MachineSample AxisMachine::sample(const SimTK::State& s) const {
+MachineSample AxisMachine::sample(const SimTK::State& state) const { return sample(state.getTime(), &state.getY()[0]); }
+
+MachineSample AxisMachine::sample(double t, const double* y) const {
   const Impl& m = *impl_;
-  m.system.realize(s, SimTK::Stage::Acceleration);
+  const View s{t, y};
   MachineSample o;
-  const SimTK::Vector& z = m.z(s);
-  o.time = s.getTime();
+  const double* z = m.z(s);
+  o.time = t;
   o.rate_command = m.rate_command(s);
   o.tachometer = m.tachometer(s);
   o.encoder_angle = m.encoder_angle(s);
@@ -420,8 +479,8 @@ MachineSample AxisMachine::sample(const SimTK::State& s) const {
     }
   }
   o.wind_torque = m.wind(s);
-  o.kinetic = m.system.calcKineticEnergy(s);
-  o.potential = m.system.calcPotentialEnergy(s);
+  o.kinetic = m.kinetic_energy(s);
+  o.potential = m.potential_energy(s);
   o.hydraulic_work = z[kHydraulicWork];
   o.dissipated = z[kDissipated];
   o.external_work = z[kExternalWork];
@@ -435,8 +494,11 @@ int AxisMachine::root_count() const {
          (m.has_rotors && m.control_mesh.clearance > 0.0 ? kReducers : 0);
 }
 
-void AxisMachine::roots(const SimTK::State& s, double* g) const {
+void AxisMachine::roots(const SimTK::State& state, double* g) const { roots(state.getTime(), &state.getY()[0], g); }
+
+void AxisMachine::roots(double t, const double* y, double* g) const {
   const Impl& m = *impl_;
+  const View s{t, y};
   int n = 0;  // state variables only: no realization needed
   if (m.p.options.backlash)
     for (int k = 0; k < kReducers; ++k) g[n++] = drivetrain::mesh_contact_margin(m.mesh, m.deflection(k, s));
@@ -447,6 +509,25 @@ void AxisMachine::roots(const SimTK::State& s, double* g) const {
   }
   if (m.has_rotors && m.control_mesh.clearance > 0.0)
     for (int k = 0; k < kReducers; ++k) g[n++] = drivetrain::mesh_contact_margin(m.control_mesh, m.control_deflection(k, s));
+}
+
+int AxisMachine::state_size() const { return impl_->n_y; }
+
+void AxisMachine::derivative(double t, const double* y, double* ydot) const {
+  const Impl& m = *impl_;
+  const View s{t, y};
+  // q' = u for every pin: each body's q takes the rate of its own u.
+  for (std::size_t b = 1; b < m.q_index.size(); ++b) ydot[m.q_index[b]] = y[m.u_index[b]];
+  std::vector<double> f(static_cast<std::size_t>(m.n_u), 0.0);
+  m.mobility_forces(s, f.data());
+  double* udot = ydot + m.n_q;
+  for (int i = 0; i < m.n_u; ++i) {
+    const double* row = m.M_inv.data() + static_cast<std::size_t>(i) * static_cast<std::size_t>(m.n_u);
+    double a = 0.0;
+    for (int j = 0; j < m.n_u; ++j) a += row[j] * f[static_cast<std::size_t>(j)];
+    udot[i] = a;
+  }
+  m.control_rates(s, ydot + m.z_start);
 }
 
 std::vector<double> AxisMachine::absolute_tolerances(double scale) const {

@@ -122,14 +122,27 @@ class AxisMachine {
   SimTK::MultibodySystem& system();
   /// The preloaded equilibrium at rest (meshes at +-T_ct, pressures at mid supply).
   SimTK::State initial_state() const;
-  /// Realizes `s` to Acceleration and reads the signals.
+  /// Reads the signals off a state (no realization needed: every signal is a
+  /// function of t and y = (q, u, z)).
   MachineSample sample(const SimTK::State& s) const;
+  MachineSample sample(double t, const double* y) const;
+  /// Number of entries of y = (q, u, z), the State's Y layout.
+  int state_size() const;
+  /// The system's derivative y' = f(t, y), evaluated straight from the force code
+  /// without a Simbody realization: q' = u for every pin, u' = M^-1 f with M from
+  /// Simbody's calcM (constant: every body turns about the one common axis with its
+  /// centre of mass on it, so M does not depend on q and there are no velocity
+  /// terms), z' from the control subsystem's equations. It equals
+  /// system().realize(s, Stage::Acceleration) followed by s.getYDot() to rounding
+  /// (tested for every option), at a fraction of the cost.
+  void derivative(double t, const double* y, double* ydot) const;
   /// Root functions for event location, in this order: mesh contact margins (4, when
   /// backlash is on), the valve saturation margin |i| - limit, the relief margins
   /// P_A - P_relief, P_B - P_relief (when a relief valve is set), and the
   /// control-motor mesh margins (4, when those meshes have a clearance).
   int root_count() const;
   void roots(const SimTK::State& s, double* g) const;
+  void roots(double t, const double* y, double* g) const;
   /// Absolute tolerances per Y entry (q, u, z), scaled to each state's size.
   std::vector<double> absolute_tolerances(double scale) const;
   const MachineParameters& parameters() const;

@@ -153,7 +153,7 @@ Scenario load_scenario(const std::string& path, const std::vector<input::Overrid
   Document doc = Document::from_file(path, overrides);
   const YAML::Node& root = doc.root();
   doc.reject_unknown_keys(root, "", {"name", "model", "modes", "damping", "units", "machine", "drive", "command",
-                                     "wind", "duration", "output_interval", "tolerance", "integrator"});
+                                     "wind", "duration", "output_interval", "tolerance", "integrator", "derivative"});
   Scenario s;
   s.file = path;
   const std::string base = path.find('/') == std::string::npos ? "" : path.substr(0, path.rfind('/') + 1);
@@ -312,6 +312,13 @@ Scenario load_scenario(const std::string& path, const std::vector<input::Overrid
       s.simulation.integrator = parse_integrator(doc.string(n, "integrator"));
     } catch (const std::invalid_argument& e) {
       doc.fail("integrator", n, e.what());
+    }
+  }
+  if (YAML::Node n = root["derivative"]; n.IsDefined()) {
+    try {
+      s.simulation.derivative = parse_derivative_path(doc.string(n, "derivative"));
+    } catch (const std::invalid_argument& e) {
+      doc.fail("derivative", n, e.what());
     }
   }
   return s;

@@ -25,24 +25,42 @@ Integrator parse_integrator(const std::string& s) {
   throw std::invalid_argument("unknown integrator '" + s + "' (expected cvode, simbody-rkm or simbody-cpodes)");
 }
 
+const char* to_string(DerivativePath d) { return d == DerivativePath::Direct ? "direct" : "simbody-realize"; }
+
+DerivativePath parse_derivative_path(const std::string& s) {
+  if (s == "direct") return DerivativePath::Direct;
+  if (s == "simbody-realize") return DerivativePath::SimbodyRealize;
+  throw std::invalid_argument("unknown derivative path '" + s + "' (expected direct or simbody-realize)");
+}
+
 namespace {
 
 /// The Simbody system as y' = f(t, y) for CVODE.
 class MachineOde : public OdeSystem {
  public:
-  explicit MachineOde(const multibody::AxisMachine& m) : m_(m), s_(m.initial_state()) {}
+  MachineOde(const multibody::AxisMachine& m, DerivativePath path) : m_(m), s_(m.initial_state()), path_(path) {}
   int size() const override { return s_.getNY(); }
   int derivative(double t, const double* y, double* ydot) override {
-    load(t, y);
-    try {
-      m_.system().realize(s_, SimTK::Stage::Acceleration);
-    } catch (const std::exception&) {
-      return 1;  // let CVODE retry with a smaller step
+    const int n = size();
+    if (path_ == DerivativePath::Direct) {
+      try {
+        m_.derivative(t, y, ydot);
+      } catch (const std::exception& e) {
+        problem_ = std::string("the derivative failed at t = ") + std::to_string(t) + " s: " + e.what();
+        return -1;
+      }
+    } else {
+      load(t, y);
+      try {
+        m_.system().realize(s_, SimTK::Stage::Acceleration);
+      } catch (const std::exception&) {
+        return 1;  // let CVODE retry with a smaller step
+      }
+      const SimTK::Vector& yd = s_.getYDot();
+      for (int i = 0; i < n; ++i) ydot[i] = yd[i];
     }
-    const SimTK::Vector& yd = s_.getYDot();
-    for (int i = 0; i < yd.size(); ++i) {
-      ydot[i] = yd[i];
-      if (!std::isfinite(yd[i])) {
+    for (int i = 0; i < n; ++i) {
+      if (!std::isfinite(ydot[i])) {
         // A non-finite derivative (a broken input, an overflow) cannot be cured by a
         // smaller step: stop at once and say so.
         problem_ = "the derivative of state " + std::to_string(i) + " is not finite at t = " + std::to_string(t) + " s";
@@ -53,8 +71,7 @@ class MachineOde : public OdeSystem {
   }
   int root_count() const override { return m_.root_count(); }
   int roots(double t, const double* y, double* g) override {
-    load(t, y);
-    m_.roots(s_, g);
+    m_.roots(t, y, g);
     return 0;
   }
   SimTK::State& state() { return s_; }
@@ -68,6 +85,7 @@ class MachineOde : public OdeSystem {
  private:
   const multibody::AxisMachine& m_;
   SimTK::State s_;
+  DerivativePath path_;
   std::string problem_;
 };
 
@@ -91,7 +109,7 @@ SimulationResult simulate(const multibody::AxisMachine& machine, const Simulatio
   auto out_time = [&](long k) { return std::min(o.duration, k * o.output_interval); };
 
   if (o.integrator == Integrator::Cvode) {
-    MachineOde ode(machine);
+    MachineOde ode(machine, o.derivative);
     const int n = ode.size();
     std::vector<double> y(static_cast<std::size_t>(n));
     const SimTK::Vector& Y0 = ode.state().getY();
@@ -132,8 +150,7 @@ SimulationResult simulate(const multibody::AxisMachine& machine, const Simulatio
         if (o.restart_at_events) cv.reinitialize(t, y.data());
         if (t >= target) break;
       }
-      ode.load(t, y.data());
-      on_sample(machine.sample(ode.state()));
+      on_sample(machine.sample(t, y.data()));
       if (on_progress) on_progress(t / o.duration);
     }
     res.completed = true;

@@ -17,6 +17,15 @@ enum class Integrator { Cvode, SimbodyRKM, SimbodyCPodes };
 const char* to_string(Integrator i);
 Integrator parse_integrator(const std::string& s);  ///< "cvode", "simbody-rkm", "simbody-cpodes"
 
+/// How CVODE's right-hand side is evaluated. Both give the same derivative to
+/// rounding (tests/simulation/test_axis_machine.cpp); Direct is several times cheaper.
+enum class DerivativePath {
+  Direct,          ///< AxisMachine::derivative: the force code with Simbody's constant M^-1
+  SimbodyRealize,  ///< system().realize(state, Stage::Acceleration), then the State's YDot
+};
+const char* to_string(DerivativePath d);
+DerivativePath parse_derivative_path(const std::string& s);  ///< "direct", "simbody-realize"
+
 struct SimulationOptions {
   double duration = 1.0;         ///< s
   double output_interval = 0.01; ///< s
@@ -30,6 +39,7 @@ struct SimulationOptions {
   /// CVODE steps between Jacobian evaluations (CVODE's default 51): the machine is
   /// nearly linear between events, so 1000 saves a third of the derivative calls.
   long jacobian_interval = 1000;
+  DerivativePath derivative = DerivativePath::Direct;  ///< CVODE only; Simbody's integrators always realize
 };
 
 struct SimulationStatistics {
