@@ -26,15 +26,20 @@ struct Case {
   bool position_loop = false;
 };
 
+multibody::MachineOptions sqrt_orifice_and_backlash() {
+  multibody::MachineOptions o;
+  o.linearized_orifice = false;
+  o.backlash = true;
+  o.clearance = 0.02;
+  o.countertorque_pressure = 1000 * kPsi;
+  o.countertorque_displacement = 1.7e-6;
+  return o;
+}
+
 std::vector<Case> cases() {
   std::vector<Case> c;
   c.push_back({"report options, 64-m azimuth", "dsn64m-azimuth", {}, false});
-  multibody::MachineOptions b;
-  b.linearized_orifice = false;
-  b.backlash = true;
-  b.clearance = 0.02;
-  b.countertorque_pressure = 1000 * kPsi;
-  b.countertorque_displacement = 1.7e-6;
+  multibody::MachineOptions b = sqrt_orifice_and_backlash();
   b.contact_damping_ratio = 0.05;
   c.push_back({"sqrt orifice and backlash, 70-m elevation", "dsn70m-elevation", b, false});
   auto v = b;
@@ -126,12 +131,7 @@ TEST(DirectDerivative, EqualsSimbodysRealizationAtRandomStatesForEveryOption) {
 }
 
 TEST(DirectDerivative, CvodeRunIsTheSameOnEitherDerivativePath) {
-  multibody::MachineOptions o;
-  o.linearized_orifice = false;
-  o.backlash = true;
-  o.clearance = 0.02;
-  o.countertorque_pressure = 1000 * kPsi;
-  o.countertorque_displacement = 1.7e-6;
+  const multibody::MachineOptions o = sqrt_orifice_and_backlash();
   const auto params = multibody::machine_parameters(model::load_model("dsn70m-elevation"), {}, hydraulics::DriveDesign{}, o);
   multibody::MachineInputs in;
   in.rate_command = [](double t) { return t < 0.2 ? 0.0 : 150.0; };  // saturates
