@@ -42,7 +42,7 @@ find_library(SUNDIALS_SUNLINSOLDENSE_A NAMES libsundials_sunlinsoldense.a REQUIR
 add_library(antservo_cvode SHARED simulation/cvode_integrator.cpp)
 target_include_directories(antservo_cvode PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 set_target_properties(antservo_cvode PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
-target_link_libraries(antservo_cvode PRIVATE
+target_link_libraries(antservo_cvode PRIVATE Eigen3::Eigen
   ${SUNDIALS_CVODE_A} ${SUNDIALS_SUNLINSOLDENSE_A} ${SUNDIALS_SUNMATDENSE_A} ${SUNDIALS_NVECSERIAL_A})
 target_link_options(antservo_cvode PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)
 

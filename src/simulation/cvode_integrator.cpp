@@ -6,12 +6,77 @@
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
+#include <Eigen/LU>
+#include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
 namespace antservo::simulation {
 
 OdeSystem::~OdeSystem() = default;
+
+namespace {
+
+/// A dense direct SUNLinearSolver over Eigen's LU with partial (row) pivoting: the
+/// algorithm of SUNDIALS' own dense solver (SUNLinSol_Dense: getrf, then getrs on each
+/// Newton residual), with Eigen's vectorized kernels. CVODE hands setup() its Newton
+/// matrix I - gamma J in a SUNDenseMatrix (column-major) and solve() one residual per
+/// Newton iteration. A zero or non-finite pivot reports SUNLS_LUFACT_FAIL, a
+/// recoverable failure after which CVODE retries with a smaller step, as SUNDIALS'
+/// solver does.
+struct EigenDenseSolver {
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+  long last_flag = 0;
+
+  static EigenDenseSolver& of(SUNLinearSolver S) { return *static_cast<EigenDenseSolver*>(S->content); }
+  static SUNLinearSolver_Type type(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
+  static SUNLinearSolver_ID id(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
+  static int initialize(SUNLinearSolver S) {
+    of(S).last_flag = SUNLS_SUCCESS;
+    return SUNLS_SUCCESS;
+  }
+  static int setup(SUNLinearSolver S, SUNMatrix A) {
+    EigenDenseSolver& self = of(S);
+    const auto n = static_cast<Eigen::Index>(SM_ROWS_D(A));
+    self.lu.compute(Eigen::Map<const Eigen::MatrixXd>(SM_DATA_D(A), n, n));
+    const auto d = self.lu.matrixLU().diagonal();
+    for (Eigen::Index i = 0; i < n; ++i)
+      if (!(std::abs(d(i)) > 0.0) || !std::isfinite(d(i))) return static_cast<int>(self.last_flag = SUNLS_LUFACT_FAIL);
+    return static_cast<int>(self.last_flag = SUNLS_SUCCESS);
+  }
+  static int solve(SUNLinearSolver S, SUNMatrix, N_Vector x, N_Vector b, realtype) {
+    EigenDenseSolver& self = of(S);
+    const Eigen::Index n = self.lu.rows();
+    Eigen::Map<Eigen::VectorXd> xv(N_VGetArrayPointer(x), n);
+    xv = self.lu.solve(Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(b), n));
+    return static_cast<int>(self.last_flag = SUNLS_SUCCESS);
+  }
+  static sunindextype last(SUNLinearSolver S) { return of(S).last_flag; }
+  static int free(SUNLinearSolver S) {
+    if (!S) return SUNLS_SUCCESS;
+    delete static_cast<EigenDenseSolver*>(S->content);
+    S->content = nullptr;
+    SUNLinSolFreeEmpty(S);
+    return SUNLS_SUCCESS;
+  }
+  static SUNLinearSolver create(SUNContext ctx) {
+    SUNLinearSolver S = SUNLinSolNewEmpty(ctx);
+    if (!S) throw std::runtime_error("SUNLinSolNewEmpty failed");
+    S->content = new EigenDenseSolver();
+    S->ops->gettype = &type;
+    S->ops->getid = &id;
+    S->ops->initialize = &initialize;
+    S->ops->setup = &setup;
+    S->ops->solve = &solve;
+    S->ops->lastflag = &last;
+    S->ops->free = &EigenDenseSolver::free;
+    return S;
+  }
+};
+
+}  // namespace
+
+const char* to_string(DenseSolver d) { return d == DenseSolver::Eigen ? "eigen" : "sundials"; }
 
 struct CvodeIntegrator::Impl {
   OdeSystem& sys;
@@ -72,7 +137,7 @@ CvodeIntegrator::CvodeIntegrator(OdeSystem& system, double t0, const double* y0,
   check(CVodeSVtolerances(m.mem, o.relative_tolerance, m.atol), "CVodeSVtolerances");
   check(CVodeSetUserData(m.mem, &m), "CVodeSetUserData");
   m.A = SUNDenseMatrix(n, n, m.ctx);
-  m.LS = SUNLinSol_Dense(m.y, m.A, m.ctx);
+  m.LS = o.dense_solver == DenseSolver::Eigen ? EigenDenseSolver::create(m.ctx) : SUNLinSol_Dense(m.y, m.A, m.ctx);
   check(CVodeSetLinearSolver(m.mem, m.LS, m.A), "CVodeSetLinearSolver");
   check(CVodeSetMaxNumSteps(m.mem, o.max_steps_per_call), "CVodeSetMaxNumSteps");
   check(CVodeSetJacEvalFrequency(m.mem, o.jacobian_interval), "CVodeSetJacEvalFrequency");

@@ -23,6 +23,14 @@ class ANTSERVO_CVODE_API OdeSystem {
   virtual int roots(double t, const double* y, double* g) { return 0; }
 };
 
+/// The dense LU behind CVODE's Newton iteration (both: partial pivoting, one
+/// factorization per Jacobian update, one pair of triangular solves per iteration).
+enum class DenseSolver {
+  Eigen,     ///< Eigen::PartialPivLU wrapped as a SUNLinearSolver (vectorized; the default)
+  Sundials,  ///< SUNLinSol_Dense
+};
+ANTSERVO_CVODE_API const char* to_string(DenseSolver d);
+
 struct CvodeOptions {
   double relative_tolerance = 1e-7;
   std::vector<double> absolute_tolerance;  ///< one per state (required)
@@ -30,6 +38,7 @@ struct CvodeOptions {
   double initial_step = 0.0;               ///< 0: CVODE's choice
   long max_steps_per_call = 200000;
   long jacobian_interval = 51;  ///< steps between Jacobian evaluations (CVODE's default)
+  DenseSolver dense_solver = DenseSolver::Eigen;
 };
 
 /// Totals over the whole run, restarts included; rhs_evaluations counts the

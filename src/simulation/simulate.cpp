@@ -119,6 +119,7 @@ SimulationResult simulate(const multibody::AxisMachine& machine, const Simulatio
     co.absolute_tolerance = machine.absolute_tolerances(o.tolerance / 1e-7);
     co.max_step = o.output_interval;
     co.jacobian_interval = o.jacobian_interval;
+    co.dense_solver = o.dense_solver;
     CvodeIntegrator cv(ode, 0.0, y.data(), co);
     double t = 0.0;
     on_sample(machine.sample(ode.state()));

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "multibody/axis_machine.hpp"
+#include "simulation/cvode_integrator.hpp"
 
 namespace antservo::simulation {
 
@@ -40,6 +41,7 @@ struct SimulationOptions {
   /// nearly linear between events, so 1000 saves a third of the derivative calls.
   long jacobian_interval = 1000;
   DerivativePath derivative = DerivativePath::Direct;  ///< CVODE only; Simbody's integrators always realize
+  DenseSolver dense_solver = DenseSolver::Eigen;       ///< CVODE's Newton LU (cvode_integrator.hpp)
 };
 
 struct SimulationStatistics {

@@ -130,7 +130,7 @@ TEST(DirectDerivative, EqualsSimbodysRealizationAtRandomStatesForEveryOption) {
   }
 }
 
-TEST(DirectDerivative, CvodeRunIsTheSameOnEitherDerivativePath) {
+TEST(DirectDerivative, CvodeRunIsTheSameOnEitherDerivativePathAndDenseSolver) {
   const multibody::MachineOptions o = sqrt_orifice_and_backlash();
   const auto params = multibody::machine_parameters(model::load_model("dsn70m-elevation"), {}, hydraulics::DriveDesign{}, o);
   multibody::MachineInputs in;
@@ -140,24 +140,30 @@ TEST(DirectDerivative, CvodeRunIsTheSameOnEitherDerivativePath) {
   simulation::SimulationOptions so;
   so.duration = 2.0;
   so.output_interval = 0.01;
-  std::vector<multibody::MachineSample> a, b;
+  std::vector<multibody::MachineSample> a;
   so.derivative = simulation::DerivativePath::Direct;
+  so.dense_solver = simulation::DenseSolver::Eigen;
   const auto ra = simulation::simulate(machine, so, [&](const multibody::MachineSample& s) { a.push_back(s); });
-  so.derivative = simulation::DerivativePath::SimbodyRealize;
-  const auto rb = simulation::simulate(machine, so, [&](const multibody::MachineSample& s) { b.push_back(s); });
-  ASSERT_TRUE(ra.completed && rb.completed) << ra.stop_reason << rb.stop_reason;
+  ASSERT_TRUE(ra.completed) << ra.stop_reason;
   EXPECT_GT(ra.stats.backlash_openings, 0);
   EXPECT_GT(ra.stats.saturation_entries, 0);
-  EXPECT_EQ(ra.stats.backlash_openings, rb.stats.backlash_openings);
-  ASSERT_EQ(a.size(), b.size());
-  // Rounding-level differences in the derivative may change CVODE's step choices, so
-  // the runs agree to the integration tolerance, not bit for bit.
-  double peak = 0.0, err = 0.0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    peak = std::max(peak, std::abs(a[i].tachometer));
-    err = std::max(err, std::abs(a[i].tachometer - b[i].tachometer));
+  for (int variant = 0; variant < 2; ++variant) {
+    so.derivative = variant == 0 ? simulation::DerivativePath::SimbodyRealize : simulation::DerivativePath::Direct;
+    so.dense_solver = variant == 0 ? simulation::DenseSolver::Eigen : simulation::DenseSolver::Sundials;
+    std::vector<multibody::MachineSample> b;
+    const auto rb = simulation::simulate(machine, so, [&](const multibody::MachineSample& s) { b.push_back(s); });
+    ASSERT_TRUE(rb.completed) << rb.stop_reason;
+    EXPECT_EQ(ra.stats.backlash_openings, rb.stats.backlash_openings) << "variant " << variant;
+    ASSERT_EQ(a.size(), b.size());
+    // Rounding-level differences (in the derivative, or in the LU) may change CVODE's
+    // step choices, so the runs agree to the integration tolerance, not bit for bit.
+    double peak = 0.0, err = 0.0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      peak = std::max(peak, std::abs(a[i].tachometer));
+      err = std::max(err, std::abs(a[i].tachometer - b[i].tachometer));
+    }
+    EXPECT_LT(err, 1e-5 * peak) << "variant " << variant;
   }
-  EXPECT_LT(err, 1e-5 * peak);
 }
 
 TEST(DirectDerivative, PathNamesParseAndBadOnesAreRejected) {
