@@ -109,11 +109,25 @@ struct AxisMachine::Impl {
   double control_energy(int k, const View& s) const { return drivetrain::mesh_energy(control_mesh, control_deflection(k, s)); }
   double encoder_angle(const View& s) const { return q(bull, s) - housing_q(s); }
   double encoder_rate(const View& s) const { return u(bull, s) - housing_u(s); }
+  double autocollimator_angle(const View& s) const {
+    double a = p.axis.a0 * q(bull, s);
+    for (std::size_t j = 0; j < modes.size(); ++j) a += p.axis.a[j] * q(modes[j], s);
+    return a;
+  }
+  double autocollimator_rate(const View& s) const {
+    double a = p.axis.a0 * u(bull, s);
+    for (std::size_t j = 0; j < modes.size(); ++j) a += p.axis.a[j] * u(modes[j], s);
+    return a;
+  }
+  double position_feedback(const View& s) const {
+    return p.options.position_sensor == MachineOptions::PositionSensor::Autocollimator ? autocollimator_angle(s)
+                                                                                        : encoder_angle(s);
+  }
   double rate_command(const View& s) const {
     const double t = s.t;
     double r = 0.0;
     if (in.position_command) {
-      r = p.options.position_gain * (in.position_command(t) - encoder_angle(s));
+      r = p.options.position_gain * (in.position_command(t) - position_feedback(s));
       if (in.position_rate) r += in.position_rate(t);
     } else if (in.rate_command) {
       r = in.rate_command(t);
@@ -455,13 +469,8 @@ MachineSample AxisMachine::sample(double t, const double* y) const {
   o.tachometer = m.tachometer(s);
   o.encoder_angle = m.encoder_angle(s);
   o.encoder_rate = m.encoder_rate(s);
-  const auto& ax = m.p.axis;
-  o.autocollimator_angle = ax.a0 * m.q(m.bull, s);
-  o.autocollimator_rate = ax.a0 * m.u(m.bull, s);
-  for (std::size_t j = 0; j < m.modes.size(); ++j) {
-    o.autocollimator_angle += ax.a[j] * m.q(m.modes[j], s);
-    o.autocollimator_rate += ax.a[j] * m.u(m.modes[j], s);
-  }
+  o.autocollimator_angle = m.autocollimator_angle(s);
+  o.autocollimator_rate = m.autocollimator_rate(s);
   o.position_command = m.in.position_command ? m.in.position_command(o.time) : z[kCommandAngle];
   o.P_A = z[kPA];
   o.P_B = z[kPB];

@@ -59,6 +59,11 @@ struct MachineOptions {
   double control_motor_stiffness = 0.0;         ///< N m/rad at the motor shaft
   double control_motor_clearance = 0.0;         ///< total backlash, motor-shaft rad (0: none)
   double position_gain = 0.0;       ///< position loop K_p, 1/s (0: rate command only)
+  /// The angle the position loop closes on: the encoder (bullgear relative to the
+  /// alidade) or the autocollimator (a0 theta_B + sum a_i theta_i, the RF axis in
+  /// inertial space, as the linear model's autocollimator output).
+  enum class PositionSensor { Encoder, Autocollimator };
+  PositionSensor position_sensor = PositionSensor::Encoder;
   double rate_limit = 0.0;          ///< |rate command| limit, motor rad/s (0: none)
 };
 
@@ -80,7 +85,7 @@ struct MachineInputs {
   /// rad/s, the rate asked of the axis (the loop input is this times B(0), so that
   /// the steady rate equals it), or
   std::function<double(double)> rate_command;
-  std::function<double(double)> position_command;  ///< rad (encoder angle), used when set
+  std::function<double(double)> position_command;  ///< rad (angle of the position sensor), used when set
   std::function<double(double)> position_rate;     ///< rad/s, feed-forward of the position command
   std::function<double(double)> wind_torque;       ///< N m on the bullgear
 };

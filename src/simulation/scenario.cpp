@@ -190,7 +190,7 @@ Scenario load_scenario(const std::string& path, const std::vector<input::Overrid
   if (YAML::Node m = root["machine"]; m.IsDefined()) {
     doc.require_map(m, "machine");
     doc.reject_unknown_keys(m, "machine", {"orifice", "backlash", "clearance_motor_rad", "leakage", "contact_damping_ratio",
-                                           "countertorque_pressure", "countertorque_displacement", "position_gain", "rate_limit",
+                                           "countertorque_pressure", "countertorque_displacement", "position_gain", "position_sensor", "rate_limit",
                                            "valve_bandwidth_hz", "torque_bias", "control_motor_mesh",
                                            "housing_acceleration"});
     auto& o = s.machine;
@@ -198,6 +198,13 @@ Scenario load_scenario(const std::string& path, const std::vector<input::Overrid
       const std::string v = doc.string(n, "machine.orifice");
       if (v != "linearized" && v != "sqrt") doc.fail("machine.orifice", n, "expected linearized or sqrt, got '" + v + "'");
       o.linearized_orifice = v == "linearized";
+    }
+    if (YAML::Node n = m["position_sensor"]; n.IsDefined()) {
+      const std::string v = doc.string(n, "machine.position_sensor");
+      if (v != "encoder" && v != "autocollimator")
+        doc.fail("machine.position_sensor", n, "expected encoder or autocollimator, got '" + v + "'");
+      o.position_sensor = v == "encoder" ? multibody::MachineOptions::PositionSensor::Encoder
+                                         : multibody::MachineOptions::PositionSensor::Autocollimator;
     }
     if (YAML::Node n = m["backlash"]; n.IsDefined()) o.backlash = doc.boolean(n, "machine.backlash");
     if (YAML::Node n = m["leakage"]; n.IsDefined()) o.leakage = doc.boolean(n, "machine.leakage");

@@ -360,3 +360,52 @@ TEST(AxisMachine, HousingAccelerationTermMovesThePolesByOrderJmOverNrJA1) {
   for (double e : off.relative_error) EXPECT_LT(e, 1e-6);  // off: the report's model exactly
 }
 
+
+TEST(AxisMachine, PositionLoopOnTheAutocollimatorHoldsTheRfAxisUnderWind) {
+  // 70-m elevation, report options, holding position 0 while a wind torque on the
+  // bullgear ramps up slowly (quasi-static). At rest the loop needs the same valve
+  // current, hence the same sensor error, whichever angle it closes on; the encoder
+  // (bullgear relative to the alidade) and the autocollimator (the RF axis in
+  // inertial space) then differ by the alidade's static wind-up, the reaction
+  // through K_A1 and K_A2 in series: T_w (1/K_A1 + 1/K_A2).
+  const double T_w = 40.0;  // N m at the motor shaft
+  auto run_loop = [&](multibody::MachineOptions::PositionSensor sensor) {
+    multibody::MachineOptions o;
+    o.position_gain = 1.0;
+    o.position_sensor = sensor;
+    const auto params = report_machine("dsn70m-elevation", o);
+    multibody::MachineInputs in;
+    in.position_command = [](double) { return 0.0; };
+    in.position_rate = [](double) { return 0.0; };
+    in.wind_torque = [T_w](double t) {
+      const double x = std::min(1.0, t / 10.0);
+      return T_w * x * x * (3.0 - 2.0 * x);
+    };
+    const SimRun r = run(params, in, 22.0);
+    EXPECT_TRUE(r.result.completed) << r.result.stop_reason;
+    return std::make_pair(r, params);
+  };
+  const auto [enc, p] = run_loop(multibody::MachineOptions::PositionSensor::Encoder);
+  const auto [ac, p2] = run_loop(multibody::MachineOptions::PositionSensor::Autocollimator);
+  // averages over the last second (lightly damped modes still ring a little)
+  auto mean = [](const SimRun& r, auto field) {
+    double s = 0.0;
+    int n = 0;
+    for (const auto& x : r.samples)
+      if (x.time >= 21.0) { s += field(x); ++n; }
+    return s / n;
+  };
+  auto encoder = [](const multibody::MachineSample& x) { return x.encoder_angle; };
+  auto autocollimator = [](const multibody::MachineSample& x) { return x.autocollimator_angle; };
+  const double e_enc = mean(enc, encoder), e_ac = mean(ac, autocollimator);
+  ASSERT_GT(std::abs(e_enc), 0.0);
+  EXPECT_NEAR(e_ac, e_enc, 0.01 * std::abs(e_enc));  // the same sensor error either way
+  double a_sum = p.axis.a0;
+  for (double a : p.axis.a) a_sum += a;
+  const double windup = T_w * (1.0 / p.axis.K_A1 + 1.0 / p.axis.K_A2);
+  // with the autocollimator held, the encoder reads the alidade wind-up on top
+  const double split = mean(ac, encoder) - mean(ac, autocollimator) / a_sum;
+  EXPECT_NEAR(std::abs(split), windup, 1e-3 * windup);
+  // the encoder loop does the opposite: its autocollimator is off by the wind-up
+  EXPECT_NEAR(std::abs(mean(enc, autocollimator) / a_sum - mean(enc, encoder)), windup, 1e-3 * windup);
+}

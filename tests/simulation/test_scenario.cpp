@@ -13,11 +13,6 @@ namespace {
 
 std::string dir() { return std::string(ANTSERVO_SOURCE_DIR) + "/config/scenarios/"; }
 
-std::string read(const std::string& path) {
-  std::ifstream in(path);
-  return std::string((std::istreambuf_iterator<char>(in)), {});
-}
-
 std::string write(const std::string& text) {
   // next to the shipped scenarios' models: relative model paths resolve the same way
   const std::string path = std::string(ANTSERVO_BINARY_DIR) + "/bad-scenario.yaml";
@@ -97,6 +92,8 @@ TEST(Scenario, RejectionsNameFileLineKey) {
       {replace(kGood, "pressure: psi", "pressure: bar"), "units.pressure", "expected psi", 3},
       {replace(kGood, "orifice: sqrt", "orifice: round"), "machine.orifice", "linearized or sqrt", 5},
       {replace(kGood, "backlash: true", "backlash: maybe"), "machine.backlash", "true or false", 6},
+      {replace(kGood, "  backlash: true\n", "  backlash: true\n  position_sensor: tachometer\n"), "machine.position_sensor",
+       "encoder or autocollimator", 7},
       {replace(kGood, "  clearance_motor_rad: 0.02\n", ""), "machine.clearance_motor_rad", "positive clearance", 5},
       {replace(kGood, "kind: step", "kind: staircase"), "command.kind", "expected one of", 8},
       {replace(kGood, "kind: step, time: 0.5, value: 0.002", "kind: step, time: 0.5"), "command.value", "missing key", 8},
@@ -114,7 +111,9 @@ TEST(Scenario, RejectionsNameFileLineKey) {
     const InputError e = error_of(c.text);
     EXPECT_EQ(e.key(), c.key) << e.what();
     EXPECT_NE(std::string(e.what()).find(c.part), std::string::npos) << e.what();
-    if (c.line > 0) EXPECT_EQ(e.line(), c.line) << e.what();
+    if (c.line > 0) {
+      EXPECT_EQ(e.line(), c.line) << e.what();
+    }
   }
   const InputError missing = error_of(replace(kGood, "model: dsn70m-azimuth", "model: nowhere.yaml"));
   EXPECT_NE(std::string(missing.what()).find("nowhere.yaml"), std::string::npos);
