@@ -228,6 +228,28 @@ TEST(Cli, SimulateBadScenarioExitsThree) {
   EXPECT_TRUE(contains(r.out, bad + ":3: key 'wat': unknown key")) << r.out;
   EXPECT_EQ(run("simulate").code, 2);
   EXPECT_EQ(run("simulate --help").code, 0);
+  const std::string slew = std::string(ANTSERVO_SOURCE_DIR) + "/config/scenarios/slew-70m-elevation-saturating.yaml";
+  const CliRun d = run("simulate " + slew + " --derivative fast");
+  EXPECT_EQ(d.code, 2);
+  EXPECT_TRUE(contains(d.out, "--derivative: unknown derivative path 'fast'")) << d.out;
+  EXPECT_EQ(run("simulate " + slew + " --integrator euler").code, 2);
+}
+
+TEST(Cli, SimulateOnTheSimbodyRealizationPathGivesTheSameSummary) {
+  // The direct derivative and a Simbody realization per evaluation: the same run.
+  const std::string scen = std::string(ANTSERVO_SOURCE_DIR) + "/config/scenarios/linear-rate-step-70m-elevation.yaml";
+  auto summary = [&](const std::string& path) {
+    const std::string out = tmp_dir() + "/derivative-" + path;
+    const CliRun r = run("simulate " + scen + " --derivative " + path + " --out " + out);
+    EXPECT_EQ(r.code, 0) << r.out;
+    std::ifstream in(out + "/summary.json");
+    return YAML::Load(std::string((std::istreambuf_iterator<char>(in)), {}));
+  };
+  const YAML::Node a = summary("direct"), b = summary("simbody-realize");
+  EXPECT_EQ(a["derivative"].as<std::string>(), "direct");
+  EXPECT_EQ(b["derivative"].as<std::string>(), "simbody-realize");
+  const double pa = a["peak_encoder_error_mdeg"].as<double>(), pb = b["peak_encoder_error_mdeg"].as<double>();
+  EXPECT_NEAR(pa, pb, 1e-6 * std::abs(pa));
 }
 
 TEST(Cli, LinearizeReproducesTheAnalyticPoles) {
