@@ -78,7 +78,7 @@ int main(int argc, char** argv) {
                 run.name, res.completed ? "completed" : "STOPPED", best, median, res.end_time / best, res.end_time / median,
                 st.steps, st.rhs_evaluations, st.jacobian_evaluations, st.error_test_failures, st.root_stops,
                 st.backlash_openings, st.saturation_entries,
-                run.integrator == simulation::Integrator::Cvode ? "" : " (no event location)");
+                run.integrator == simulation::Integrator::Cvode ? "" : " (no event location: events counted from the samples)");
     if (reference == 0.0) reference = median;
     else std::printf("               median wall time / %s's = %.2f\n", runs.front().name, median / reference);
   }

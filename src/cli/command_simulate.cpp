@@ -161,7 +161,10 @@ int run_simulate(int argc, char** argv) {
     const double n = std::max<long>(sum.n, 1);
     w.begin_object().field("scenario", sc.name).field("file", sc.file).field("model", sc.model.name);
     w.field("integrator", simulation::to_string(sc.simulation.integrator))
-        .field("derivative", simulation::to_string(sc.simulation.derivative)).field("completed", res.completed);
+        .field("derivative", sc.simulation.integrator == simulation::Integrator::Cvode
+                                 ? simulation::to_string(sc.simulation.derivative)
+                                 : "simbody-realize")
+        .field("completed", res.completed);
     w.field("end_time_s", res.end_time).field("duration_s", sc.simulation.duration);
     if (!res.completed) w.field("stop_reason", res.stop_reason);
     w.field("units", "angles mdeg at the axis, pressure psi, current mA, energy J");
@@ -174,6 +177,7 @@ int run_simulate(int argc, char** argv) {
     w.field("time_in_saturation_s", sum.time_saturated);
     w.field("saturation_entries", res.stats.saturation_entries);
     w.field("backlash_openings", res.stats.backlash_openings).field("backlash_closings", res.stats.backlash_closings);
+    w.field("events_located", res.stats.events_located);
     if (res.stats.first_backlash_opening >= 0) w.field("first_backlash_opening_s", res.stats.first_backlash_opening);
     else w.key("first_backlash_opening_s").null();
     w.field("stayed_linear", res.stats.saturation_entries == 0 && res.stats.backlash_openings == 0 && sum.time_saturated == 0.0);

@@ -121,6 +121,7 @@ SimulationResult simulate(const multibody::AxisMachine& machine, const Simulatio
     co.jacobian_interval = o.jacobian_interval;
     co.dense_solver = o.dense_solver;
     CvodeIntegrator cv(ode, 0.0, y.data(), co);
+    res.stats.events_located = true;
     double t = 0.0;
     on_sample(machine.sample(ode.state()));
     const int n_mesh = machine.parameters().options.backlash ? 4 : 0;
@@ -176,11 +177,28 @@ SimulationResult simulate(const multibody::AxisMachine& machine, const Simulatio
     integ->setMaximumStepSize(o.output_interval);
     SimTK::TimeStepper ts(machine.system(), *integ);
     ts.initialize(s);
-    on_sample(machine.sample(ts.getState()));
+    // No event location: count contact changes and saturation entries between samples.
+    multibody::MachineSample prev = machine.sample(ts.getState());
+    on_sample(prev);
+    auto count_events = [&](const multibody::MachineSample& now) {
+      for (std::size_t j = 0; j < now.mesh_contact.size(); ++j) {
+        const int a = prev.mesh_contact[j], b = now.mesh_contact[j];
+        if (a == b) continue;
+        if (a != 0) {  // left a flank: an opening (and, straight onto the other flank, a closing)
+          ++res.stats.backlash_openings;
+          if (res.stats.first_backlash_opening < 0) res.stats.first_backlash_opening = now.time;
+        }
+        if (b != 0) ++res.stats.backlash_closings;
+      }
+      if (now.saturated && !prev.saturated) ++res.stats.saturation_entries;
+      prev = now;
+    };
     try {
       for (long k = 1; k <= n_out; ++k) {
         ts.stepTo(out_time(k));
-        on_sample(machine.sample(ts.getState()));
+        const multibody::MachineSample now = machine.sample(ts.getState());
+        count_events(now);
+        on_sample(now);
         if (on_progress) on_progress(ts.getTime() / o.duration);
       }
       res.completed = true;

@@ -50,6 +50,10 @@ struct SimulationStatistics {
   int backlash_openings = 0, backlash_closings = 0;
   int saturation_entries = 0;
   double first_backlash_opening = -1.0;  ///< s; -1: none
+  /// true: the event counts are CVODE's located roots. false (Simbody's integrators,
+  /// which locate no events here): they are counted from the output samples, so an
+  /// opening and closing between two samples is missed and times are to one interval.
+  bool events_located = false;
   double wall_seconds = 0.0;
 };
 

@@ -209,6 +209,26 @@ TEST(AxisMachine, WindBelowCountertorqueOpensNoMeshAboveItOpens) {
   EXPECT_EQ(above.second, (std::array<int, 4>{-1, -1, -1, -1}));
 }
 
+TEST(AxisMachine, SimbodyIntegratorsCountEventsFromTheSamples) {
+  // Without event location the openings are counted between output samples: the
+  // same openings and the first one within an output interval of CVODE's located time.
+  const auto o = backlash_options(1000);
+  const auto params = multibody::machine_parameters(model::load_model("dsn70m-azimuth"), {}, hydraulics::DriveDesign{}, o);
+  const double T_ct = o.countertorque_pressure * o.countertorque_displacement;
+  multibody::MachineInputs in;
+  in.rate_command = [](double) { return 0.0; };
+  in.wind_torque = [T_ct](double t) { return 6.0 * T_ct * std::min(1.0, t); };
+  const SimRun cv = run(params, in, 2.0), rkm = run(params, in, 2.0, simulation::Integrator::SimbodyRKM);
+  ASSERT_TRUE(cv.result.completed && rkm.result.completed) << cv.result.stop_reason << rkm.result.stop_reason;
+  EXPECT_TRUE(cv.result.stats.events_located);
+  EXPECT_FALSE(rkm.result.stats.events_located);
+  ASSERT_GE(cv.result.stats.backlash_openings, 2);
+  EXPECT_EQ(rkm.result.stats.backlash_openings, cv.result.stats.backlash_openings);
+  EXPECT_EQ(rkm.result.stats.backlash_closings, cv.result.stats.backlash_closings);
+  EXPECT_GE(rkm.result.stats.first_backlash_opening, cv.result.stats.first_backlash_opening);
+  EXPECT_LE(rkm.result.stats.first_backlash_opening, cv.result.stats.first_backlash_opening + 0.01 + 1e-9);
+}
+
 TEST(AxisMachine, AFailedRunKeepsItsSamplesAndSaysWhereAndWhy) {
   const auto params = report_machine("dsn64m-azimuth");
   multibody::MachineInputs in;
