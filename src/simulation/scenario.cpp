@@ -13,15 +13,15 @@ namespace antservo::simulation {
 using input::Document;
 
 double Profile::operator()(double x) const {
-  if (kind == "none") return 0.0;
-  if (kind == "constant") return value;
-  if (kind == "step") return x < time ? 0.0 : value;
-  if (kind == "ramp") {
+  if (kind == Kind::None) return 0.0;
+  if (kind == Kind::Constant) return value;
+  if (kind == Kind::Step) return x < time ? 0.0 : value;
+  if (kind == Kind::Ramp) {
     const double v = x < time ? 0.0 : rate * (x - time);
     return max > 0.0 ? std::min(v, max) : v;
   }
-  if (kind == "sine") return x < time ? mean : mean + amplitude * std::sin(2.0 * units::kPi * frequency * (x - time));
-  if (kind == "table") {
+  if (kind == Kind::Sine) return x < time ? mean : mean + amplitude * std::sin(2.0 * units::kPi * frequency * (x - time));
+  if (kind == Kind::Table) {
     if (t.empty()) return 0.0;
     if (x <= t.front()) return v.front();
     if (x >= t.back()) return v.back();
@@ -30,7 +30,7 @@ double Profile::operator()(double x) const {
     const double a = (x - t[j - 1]) / (t[j] - t[j - 1]);
     return v[j - 1] + a * (v[j] - v[j - 1]);
   }
-  if (kind == "slew") {
+  if (kind == Kind::Slew) {
     // Trapezoidal (or triangular) move of `distance` from rest at `time`.
     const double d = std::abs(distance), sgn = distance < 0 ? -1.0 : 1.0;
     double ta = max_rate / max_accel, da = 0.5 * max_accel * ta * ta, vpk = max_rate;
@@ -55,7 +55,7 @@ double Profile::operator()(double x) const {
 
 double Profile::derivative(double x) const {
   const double h = 1e-6;
-  if (kind == "slew" || kind == "table" || kind == "sine" || kind == "ramp") return ((*this)(x + h) - (*this)(x - h)) / (2 * h);
+  if (kind == Kind::Slew || kind == Kind::Table || kind == Kind::Sine || kind == Kind::Ramp) return ((*this)(x + h) - (*this)(x - h)) / (2 * h);
   return 0.0;
 }
 
@@ -81,7 +81,7 @@ Profile read_profile(const Document& doc, const YAML::Node& n, const std::string
   doc.require_map(n, path);
   Profile p;
   YAML::Node kn = doc.required(n, path, "kind");
-  p.kind = doc.string(kn, path + ".kind");
+  const std::string kind_name = doc.string(kn, path + ".kind");
   auto num = [&](const char* key) { return doc.number(doc.required(n, path, key), path + "." + key); };
   auto positive = [&](const char* key) {
     YAML::Node v = doc.required(n, path, key);
@@ -90,32 +90,39 @@ Profile read_profile(const Document& doc, const YAML::Node& n, const std::string
     return x;
   };
   std::vector<std::string> keys{"kind"};
-  if (p.kind == "none") {
-  } else if (p.kind == "constant") {
+  if (kind_name == "none") {
+    p.kind = Profile::Kind::None;
+  } else if (kind_name == "constant") {
+    p.kind = Profile::Kind::Constant;
     p.value = num("value");
     keys = {"kind", "value"};
-  } else if (p.kind == "step") {
+  } else if (kind_name == "step") {
+    p.kind = Profile::Kind::Step;
     p.time = num("time");
     p.value = num("value");
     keys = {"kind", "time", "value"};
-  } else if (p.kind == "ramp") {
+  } else if (kind_name == "ramp") {
+    p.kind = Profile::Kind::Ramp;
     p.time = num("time");
     p.rate = num("rate");
     if (n["max"].IsDefined()) p.max = num("max");
     keys = {"kind", "time", "rate", "max"};
-  } else if (p.kind == "sine") {
+  } else if (kind_name == "sine") {
+    p.kind = Profile::Kind::Sine;
     p.amplitude = num("amplitude");
     p.frequency = positive("frequency");
     if (n["mean"].IsDefined()) p.mean = num("mean");
     if (n["time"].IsDefined()) p.time = num("time");
     keys = {"kind", "amplitude", "frequency", "mean", "time"};
-  } else if (p.kind == "slew" && position) {
+  } else if (kind_name == "slew" && position) {
+    p.kind = Profile::Kind::Slew;
     p.time = num("time");
     p.distance = num("distance");
     p.max_rate = positive("max_rate");
     p.max_accel = positive("max_accel");
     keys = {"kind", "time", "distance", "max_rate", "max_accel"};
-  } else if (p.kind == "table") {
+  } else if (kind_name == "table") {
+    p.kind = Profile::Kind::Table;
     YAML::Node f = doc.required(n, path, "file");
     std::string file = doc.string(f, path + ".file");
     if (!file.empty() && file[0] != '/') file = base_dir + file;
@@ -141,7 +148,7 @@ Profile read_profile(const Document& doc, const YAML::Node& n, const std::string
     keys = {"kind", "file"};
   } else {
     doc.fail(path + ".kind", kn, std::string("expected one of none, constant, step, ramp, sine, table") +
-                                     (position ? ", slew" : "") + ", got '" + p.kind + "'");
+                                     (position ? ", slew" : "") + ", got '" + kind_name + "'");
   }
   doc.reject_unknown_keys(n, path, keys);
   return p;

@@ -19,7 +19,8 @@ namespace antservo::simulation {
 
 /// A scalar time function, piecewise from a few kinds (see scenario.cpp).
 struct Profile {
-  std::string kind = "none";  ///< none, constant, step, ramp, sine, table, slew
+  enum class Kind { None, Constant, Step, Ramp, Sine, Table, Slew };
+  Kind kind = Kind::None;
   double time = 0.0, value = 0.0, rate = 0.0, max = 0.0, amplitude = 0.0, frequency = 0.0, mean = 0.0;
   double distance = 0.0, max_rate = 0.0, max_accel = 0.0;  ///< slew
   std::vector<double> t, v;  ///< table

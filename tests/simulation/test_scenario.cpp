@@ -73,7 +73,7 @@ TEST(Scenario, AxisUnitsAreConvertedToTheMotorShaft) {
 
 TEST(Scenario, SlewProfileIsTrapezoidal) {
   Profile p;
-  p.kind = "slew";
+  p.kind = Profile::Kind::Slew;
   p.distance = 10.0;
   p.max_rate = 0.25;
   p.max_accel = 0.05;
