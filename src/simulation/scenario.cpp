@@ -12,50 +12,89 @@ namespace antservo::simulation {
 
 using input::Document;
 
+namespace {
+/// The trapezoidal (or, when max_rate is not reached, triangular) move of a slew
+/// profile: acceleration time, acceleration distance, peak rate, cruise time.
+struct SlewShape {
+  double ta, da, vpk, tc;
+};
+SlewShape slew_shape(double d, double max_rate, double max_accel) {
+  SlewShape sh{max_rate / max_accel, 0.0, max_rate, 0.0};
+  sh.da = 0.5 * max_accel * sh.ta * sh.ta;
+  if (2 * sh.da > d) {
+    sh.ta = std::sqrt(d / max_accel);
+    sh.da = 0.5 * d;
+    sh.vpk = max_accel * sh.ta;
+  }
+  sh.tc = (d - 2 * sh.da) / sh.vpk;
+  return sh;
+}
+}  // namespace
+
 double Profile::operator()(double x) const {
-  if (kind == Kind::None) return 0.0;
-  if (kind == Kind::Constant) return value;
-  if (kind == Kind::Step) return x < time ? 0.0 : value;
-  if (kind == Kind::Ramp) {
-    const double v = x < time ? 0.0 : rate * (x - time);
-    return max > 0.0 ? std::min(v, max) : v;
-  }
-  if (kind == Kind::Sine) return x < time ? mean : mean + amplitude * std::sin(2.0 * units::kPi * frequency * (x - time));
-  if (kind == Kind::Table) {
-    if (t.empty()) return 0.0;
-    if (x <= t.front()) return v.front();
-    if (x >= t.back()) return v.back();
-    const auto it = std::upper_bound(t.begin(), t.end(), x);
-    const std::size_t j = static_cast<std::size_t>(it - t.begin());
-    const double a = (x - t[j - 1]) / (t[j] - t[j - 1]);
-    return v[j - 1] + a * (v[j] - v[j - 1]);
-  }
-  if (kind == Kind::Slew) {
-    // Trapezoidal (or triangular) move of `distance` from rest at `time`.
-    const double d = std::abs(distance), sgn = distance < 0 ? -1.0 : 1.0;
-    double ta = max_rate / max_accel, da = 0.5 * max_accel * ta * ta, vpk = max_rate;
-    if (2 * da > d) {
-      ta = std::sqrt(d / max_accel);
-      da = 0.5 * d;
-      vpk = max_accel * ta;
+  switch (kind) {
+    case Kind::None: return 0.0;
+    case Kind::Constant: return value;
+    case Kind::Step: return x < time ? 0.0 : value;
+    case Kind::Ramp: {
+      const double v = x < time ? 0.0 : rate * (x - time);
+      return max > 0.0 ? std::min(v, max) : v;
     }
-    const double tc = (d - 2 * da) / vpk;
-    const double s = x - time;
-    if (s <= 0) return 0.0;
-    if (s < ta) return sgn * 0.5 * max_accel * s * s;
-    if (s < ta + tc) return sgn * (da + vpk * (s - ta));
-    if (s < 2 * ta + tc) {
-      const double r = 2 * ta + tc - s;
-      return sgn * (d - 0.5 * max_accel * r * r);
+    case Kind::Sine: return x < time ? mean : mean + amplitude * std::sin(2.0 * units::kPi * frequency * (x - time));
+    case Kind::Table: {
+      if (t.empty()) return 0.0;
+      if (x <= t.front()) return v.front();
+      if (x >= t.back()) return v.back();
+      const auto it = std::upper_bound(t.begin(), t.end(), x);
+      const std::size_t j = static_cast<std::size_t>(it - t.begin());
+      const double a = (x - t[j - 1]) / (t[j] - t[j - 1]);
+      return v[j - 1] + a * (v[j] - v[j - 1]);
     }
-    return distance;
+    case Kind::Slew: {
+      // Trapezoidal (or triangular) move of `distance` from rest at `time`.
+      const double d = std::abs(distance), sgn = distance < 0 ? -1.0 : 1.0;
+      const SlewShape sh = slew_shape(d, max_rate, max_accel);
+      const double s = x - time;
+      if (s <= 0) return 0.0;
+      if (s < sh.ta) return sgn * 0.5 * max_accel * s * s;
+      if (s < sh.ta + sh.tc) return sgn * (sh.da + sh.vpk * (s - sh.ta));
+      if (s < 2 * sh.ta + sh.tc) {
+        const double r = 2 * sh.ta + sh.tc - s;
+        return sgn * (d - 0.5 * max_accel * r * r);
+      }
+      return distance;
+    }
   }
   return 0.0;
 }
 
 double Profile::derivative(double x) const {
-  const double h = 1e-6;
-  if (kind == Kind::Slew || kind == Kind::Table || kind == Kind::Sine || kind == Kind::Ramp) return ((*this)(x + h) - (*this)(x - h)) / (2 * h);
+  switch (kind) {
+    case Kind::None:
+    case Kind::Constant:
+    case Kind::Step: return 0.0;  // a step's impulse is not fed forward
+    case Kind::Ramp: return x < time || (max > 0.0 && rate * (x - time) >= max) ? 0.0 : rate;
+    case Kind::Sine: {
+      const double w = 2.0 * units::kPi * frequency;
+      return x < time ? 0.0 : amplitude * w * std::cos(w * (x - time));
+    }
+    case Kind::Table: {
+      if (t.size() < 2 || x < t.front() || x >= t.back()) return 0.0;
+      const auto it = std::upper_bound(t.begin(), t.end(), x);
+      const std::size_t j = static_cast<std::size_t>(it - t.begin());
+      return (v[j] - v[j - 1]) / (t[j] - t[j - 1]);
+    }
+    case Kind::Slew: {
+      const double d = std::abs(distance), sgn = distance < 0 ? -1.0 : 1.0;
+      const SlewShape sh = slew_shape(d, max_rate, max_accel);
+      const double s = x - time;
+      if (s <= 0) return 0.0;
+      if (s < sh.ta) return sgn * max_accel * s;
+      if (s < sh.ta + sh.tc) return sgn * sh.vpk;
+      if (s < 2 * sh.ta + sh.tc) return sgn * max_accel * (2 * sh.ta + sh.tc - s);
+      return 0.0;
+    }
+  }
   return 0.0;
 }
 

@@ -25,7 +25,7 @@ struct Profile {
   double distance = 0.0, max_rate = 0.0, max_accel = 0.0;  ///< slew
   std::vector<double> t, v;  ///< table
   double operator()(double t) const;  ///< value (axis units)
-  double derivative(double t) const;  ///< d/dt (slew: rate; others: 0 or analytic)
+  double derivative(double t) const;  ///< d/dt, analytic (per second; a step's jump is not included)
 };
 
 struct Scenario {

@@ -83,6 +83,45 @@ TEST(Scenario, SlewProfileIsTrapezoidal) {
   EXPECT_NEAR(p(45.0), 10.0, 1e-12);  // 5 s up, 35 s cruise, 5 s down
 }
 
+TEST(Scenario, ProfileDerivativesMatchCentralDifferencesAwayFromKinks) {
+  std::vector<Profile> ps(6);
+  ps[0].kind = Profile::Kind::Ramp;
+  ps[0].time = 1.0;
+  ps[0].rate = 0.3;
+  ps[0].max = 2.0;  // flat after t = 1 + 2/0.3
+  ps[1].kind = Profile::Kind::Sine;
+  ps[1].amplitude = 0.7;
+  ps[1].frequency = 0.4;
+  ps[1].mean = 0.1;
+  ps[1].time = 0.5;
+  ps[2].kind = Profile::Kind::Table;
+  ps[2].t = {0.0, 2.0, 5.0, 9.0};
+  ps[2].v = {0.0, 1.0, -2.0, -2.5};
+  ps[3].kind = Profile::Kind::Slew;  // trapezoid
+  ps[3].distance = -10.0;
+  ps[3].max_rate = 0.25;
+  ps[3].max_accel = 0.05;
+  ps[3].time = 1.0;
+  ps[4] = ps[3];  // triangle: max_rate never reached
+  ps[4].distance = 1.0;
+  ps[5].kind = Profile::Kind::Step;
+  ps[5].time = 3.0;
+  ps[5].value = 4.0;
+  const std::vector<double> kinks = {0.0, 0.5, 1.0, 1.0 + 2.0 / 0.3, 2.0, 3.0, 5.0, 9.0, 6.0, 41.0, 46.0,
+                                     1.0 + std::sqrt(1.0 / 0.05), 1.0 + 2.0 * std::sqrt(1.0 / 0.05)};
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    for (double x = -1.0; x < 50.0; x += 0.173) {
+      bool near_kink = false;
+      for (double k : kinks) near_kink = near_kink || std::abs(x - k) < 1e-3;
+      if (near_kink) continue;
+      const double h = 1e-5, fd = (ps[i](x + h) - ps[i](x - h)) / (2 * h);
+      EXPECT_NEAR(ps[i].derivative(x), fd, 1e-6 * std::max(1.0, std::abs(fd))) << "profile " << i << " at " << x;
+    }
+  }
+  EXPECT_NEAR(ps[3].derivative(20.0), -0.25, 1e-15);  // cruising, negative move
+  EXPECT_NEAR(ps[4].derivative(1.0 + std::sqrt(1.0 / 0.05)), std::sqrt(0.05), 1e-12);  // triangle's peak rate sqrt(a d)
+}
+
 TEST(Scenario, RejectionsNameFileLineKey) {
   struct Case { std::string text, key, part; int line; };
   const std::vector<Case> cases = {
