@@ -2,7 +2,7 @@
 # The main job: builds antservo and runs the report's analysis on the built-in
 # 70-m models: the Table 6-style pole/zero tables for azimuth (4 modes, as in the
 # report's Table 6b) and elevation (all 5 modes), the reproduction of Table 6a-6c,
-# and closed-rate-loop Bode plots written to out/.
+# closed-rate-loop Bode plots and pole-zero maps written to out/.
 # Usage: ./scripts/report.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -19,7 +19,7 @@ for axis in azimuth elevation; do
     --plot "out/dsn70m-$axis-closed-bode.svg" > "out/dsn70m-$axis-closed-freqresp.csv"
   "$exe" freqresp "dsn70m-$axis" --loop open --omega 0.1:300:2000 \
     --plot "out/dsn70m-$axis-open-bode.svg" > "out/dsn70m-$axis-open-freqresp.csv"
-  "$exe" linear "dsn70m-$axis" --format json > "out/dsn70m-$axis-linear.json"
+  "$exe" linear "dsn70m-$axis" --format json --plot "out/dsn70m-$axis-pole-zero.svg" > "out/dsn70m-$axis-linear.json"
   "$exe" linear "dsn70m-$axis" --format octave > "out/dsn70m_${axis}_linear.m"
   "$exe" diagram "dsn70m-$axis" > "out/dsn70m-$axis-diagram.dot"
 done

@@ -3,11 +3,13 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <sstream>
 
 #include "analysis/poles_zeros.hpp"
 #include "cli/arguments.hpp"
 #include "cli/commands.hpp"
 #include "linear/rate_loop_model.hpp"
+#include "report/gnuplot.hpp"
 #include "report/json_writer.hpp"
 #include "simulation/linearize.hpp"
 #include "simulation/scenario.hpp"
@@ -16,7 +18,8 @@ namespace antservo::cli {
 
 namespace {
 const char* const kHelp =
-    "usage: antservo linearize SCENARIO.yaml [--set KEY=VALUE]... [--format table|json|octave]\n\n"
+    "usage: antservo linearize SCENARIO.yaml [--set KEY=VALUE]... [--format table|json|octave]\n"
+    "                          [--plot FILE.svg|FILE.png]\n\n"
     "Runs the scenario to its end (the operating point: e.g. a steady slow slew with\n"
     "every mesh preloaded), takes the Jacobian of the whole machine (q, u, z) there by\n"
     "central differences, and pairs its eigenvalues with the poles of the analytic\n"
@@ -24,7 +27,8 @@ const char* const kHelp =
     "bookkeeping zeros, reducers moving against one another (+-j sqrt(K_G/J_m)), the\n"
     "mean line pressure, or 'other' (a mode the lumped model does not have, e.g. from\n"
     "an open mesh or the sqrt orifice away from the report's assumptions).\n"
-    "--format octave writes A for the control toolboxes.\n";
+    "--format octave writes A for the control toolboxes; --plot also draws the analytic\n"
+    "poles and the machine's eigenvalues on a pole-zero map (gnuplot).\n";
 
 const char* classify(const std::complex<double>& e, double w_diff, double mean_rate) {
   if (std::abs(e) < 1e-6) return "zero (bookkeeping state or rigid rotation)";
@@ -36,7 +40,7 @@ const char* classify(const std::complex<double>& e, double w_diff, double mean_r
 }  // namespace
 
 int run_linearize(int argc, char** argv) {
-  const Arguments args = parse(argc, argv, 2, {"--set", "--format"});
+  const Arguments args = parse(argc, argv, 2, {"--set", "--format", "--plot"});
   if (args.help) {
     std::cout << kHelp;
     return kExitOk;
@@ -45,6 +49,14 @@ int run_linearize(int argc, char** argv) {
   const std::string format = args.get("--format", "table");
   if (format != "table" && format != "json" && format != "octave")
     throw UsageError("--format expects table, json or octave, got '" + format + "'");
+  const std::string plot = args.get("--plot", "");
+  if (!plot.empty()) {
+    try {
+      report::terminal_for(plot, 1, 1);
+    } catch (const report::PlotError& e) {
+      throw UsageError(std::string("--plot: ") + e.what());
+    }
+  }
   const simulation::Scenario sc = simulation::load_scenario(args.positional[0], set_overrides(args));
   const multibody::MachineParameters params = simulation::machine_parameters(sc);
   const multibody::AxisMachine machine(params, sc.inputs());
@@ -63,6 +75,19 @@ int run_linearize(int argc, char** argv) {
   const double mean_rate = -2.0 * ld.valve_slope / (params.drive.line.volume / params.drive.line.bulk_modulus);
   double worst = 0.0;
   for (double e : id.relative_error) worst = std::max(worst, e);
+  if (!plot.empty()) {
+    std::ostringstream title;
+    title << sc.name << ": machine linearized at t = " << res.end_time << " s";
+    try {
+      report::write_pole_zero_map(plot, title.str(),
+                                  {{"analytic closed-loop poles (" + sc.model.name + ")", analytic, false},
+                                   {"machine eigenvalues", lin.eigenvalues, true}});
+    } catch (const report::PlotError& e) {
+      std::cerr << "antservo linearize: " << e.what() << "\n";
+      return kExitFailure;
+    }
+    std::cerr << "antservo linearize: pole map written to " << plot << "\n";
+  }
 
   if (format == "octave") {
     std::cout << "% antservo linearize " << sc.name << ": A = df/dy of the machine state (q, u, z) at t = " << res.end_time

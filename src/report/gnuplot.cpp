@@ -84,4 +84,48 @@ void write_bode_plot(const std::string& path, const std::string& title, const st
   run_gnuplot(s.str(), path);
 }
 
+namespace {
+const std::vector<std::string> kColors = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
+}  // namespace
+
+void write_pole_zero_map(const std::string& path, const std::string& title, const std::vector<RootSeries>& series) {
+  std::ostringstream s;
+  s.precision(12);
+  s << terminal_for(path, 1200, 700) << "\nset output " << quote(path) << "\n";
+  bool any_polar = false;
+  for (std::size_t k = 0; k < series.size(); ++k) {
+    s << "$s" << k << " << EOD\n";
+    for (const auto& r : series[k].roots) s << r.real() << ' ' << r.imag() << '\n';
+    if (series[k].roots.empty()) s << "NaN NaN\n";
+    s << "EOD\n$w" << k << " << EOD\n";
+    bool any = false;
+    for (const auto& r : series[k].roots) {
+      const double w = std::abs(r);
+      if (w > 1e-9 && r.imag() >= 0.0) {
+        s << -r.real() / w << ' ' << w << '\n';
+        any = any_polar = true;
+      }
+    }
+    if (!any) s << "NaN NaN\n";
+    s << "EOD\n";
+  }
+  auto plot = [&](const char* block) {
+    s << "plot ";
+    for (std::size_t k = 0; k < series.size(); ++k)
+      s << (k ? ", " : "") << block << k << " using 1:2 with points pt " << (series[k].zeros ? 6 : 2) << " ps 1.3 lw 1.5 lc rgb '"
+        << kColors[k % kColors.size()] << "' title " << quote(series[k].name);
+    s << "\n";
+  };
+  s << "set multiplot title " << quote(title) << "\n"
+    << "set grid\nunset key\nset xlabel 'real part, 1/s'\nset ylabel 'imaginary part, rad/s'\n"
+    << "set xzeroaxis lt -1\nset yzeroaxis lt -1\nset size 0.5,0.74\nset origin 0,0.2\n";
+  plot("$s");
+  s << "set xlabel 'damping ratio -Re(s)/|s|'\nset ylabel 'natural frequency |s|, rad/s'\nset logscale y\n"
+    << "set xrange [-0.05:1.05]\nset key at screen 0.5,0.02 center bottom box\nset size 0.5,0.74\nset origin 0.5,0.2\n";
+  if (any_polar) plot("$w");
+  else s << "plot NaN notitle\n";
+  s << "unset multiplot\nset output\n";
+  run_gnuplot(s.str(), path);
+}
+
 }  // namespace antservo::report

@@ -2,6 +2,7 @@
 // Plots rendered by gnuplot (gnuplot-nox): the data is written into the script as
 // a datablock and the script is piped to gnuplot; the terminal follows the file
 // extension (.svg or .png).
+#include <complex>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -33,6 +34,18 @@ struct Panel {
 /// Stacked time-series panels from a CSV file with a header row.
 void write_timeseries_plot(const std::string& path, const std::string& title, const std::string& csv,
                            const std::vector<Panel>& panels);
+
+/// One set of roots on a pole-zero map.
+struct RootSeries {
+  std::string name;
+  std::vector<std::complex<double>> roots;  ///< 1/s
+  bool zeros = false;                       ///< drawn as circles; poles as crosses
+};
+/// Pole-zero map in two panels: the s-plane (real against imaginary part, rad/s)
+/// and, for every root off the origin, natural frequency |s| (log) against damping
+/// ratio -Re(s)/|s|, where the structure's lightly damped modes separate. Roots in
+/// the lower half plane are drawn in the s-plane only.
+void write_pole_zero_map(const std::string& path, const std::string& title, const std::vector<RootSeries>& series);
 
 /// The gnuplot "set terminal" line for a path ending .svg or .png.
 std::string terminal_for(const std::string& path, int width, int height);

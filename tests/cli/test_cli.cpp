@@ -264,4 +264,27 @@ TEST(Cli, LinearizeReproducesTheAnalyticPoles) {
   EXPECT_EQ(other, 0);
   EXPECT_EQ(run("linearize").code, 2);
   EXPECT_EQ(run("linearize " + scen + " --format xml").code, 2);
+  EXPECT_EQ(run("linearize " + scen + " --plot poles.pdf").code, 2);
+  const std::string svg = tmp_dir() + "/linearize-poles.svg";
+  const CliRun p = run("linearize " + scen + " --plot " + svg);
+  ASSERT_EQ(p.code, 0) << p.out;
+  std::ifstream f(svg);
+  const std::string text((std::istreambuf_iterator<char>(f)), {});
+  EXPECT_TRUE(contains(text, "<svg")) << "no SVG written";
+  EXPECT_TRUE(contains(text, "machine eigenvalues")) << "no legend";
+}
+
+TEST(Cli, LinearPoleZeroMap) {
+  EXPECT_EQ(run("linear dsn70m-elevation --plot pz.jpg").code, 2);
+  const std::string svg = tmp_dir() + "/pz.svg";
+  const CliRun p = run("linear dsn70m-elevation --loop closed --plot " + svg);
+  ASSERT_EQ(p.code, 0) << p.out;
+  EXPECT_TRUE(contains(p.out, "pole-zero map written to")) << p.out;
+  std::ifstream f(svg);
+  const std::string text((std::istreambuf_iterator<char>(f)), {});
+  EXPECT_TRUE(contains(text, "<svg")) << "no SVG written";
+  for (const char* legend : {"closed loop poles", "closed loop, tachometer zeros", "closed loop, encoder zeros",
+                             "closed loop, autocollimator zeros"})
+    EXPECT_TRUE(contains(text, legend)) << legend;
+  EXPECT_FALSE(contains(text, "open loop poles"));
 }
