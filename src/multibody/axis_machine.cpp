@@ -85,12 +85,17 @@ struct AxisMachine::Impl {
   // housing theta_M = q + c theta_A1, c = 1 - 1/N_r when they are pins on J_A1
   // (housing acceleration kept), c = 0 when they are pins to ground.
   double housing_coupling = 0.0;
-  double mq(const SimTK::MobilizedBody& b, const View& s) const { return q(b, s) + housing_coupling * housing_q(s); }
-  double mu(const SimTK::MobilizedBody& b, const View& s) const { return u(b, s) + housing_coupling * housing_u(s); }
+  SimTK::MobilizedBody mount;  // the body the reducers are pins on when housing_coupling != 0 (J_A1 or J_B)
+  double mq(const SimTK::MobilizedBody& b, const View& s) const {
+    return housing_coupling == 0.0 ? q(b, s) : q(b, s) + housing_coupling * q(mount, s);
+  }
+  double mu(const SimTK::MobilizedBody& b, const View& s) const {
+    return housing_coupling == 0.0 ? u(b, s) : u(b, s) + housing_coupling * u(mount, s);
+  }
   /// A torque on theta_M: T on the body's own mobility and c T on J_A1 (virtual work).
   void apply_motor(const SimTK::MobilizedBody& b, double torque, double* mobility) const {
     apply(b, torque, mobility);
-    if (housing_coupling != 0.0) apply(A1, housing_coupling * torque, mobility);
+    if (housing_coupling != 0.0) apply(mount, housing_coupling * torque, mobility);
   }
   double tachometer(const View& s) const {
     double t = 0.0;
@@ -404,9 +409,17 @@ AxisMachine::AxisMachine(const MachineParameters& params, MachineInputs inputs)
     m.control_mesh.clearance = o.control_motor_clearance;
     m.control_mesh.contact_damping = o.contact_damping_ratio * 2.0 * std::sqrt(o.control_motor_stiffness * f * ax.J_m / kReducers);
   }
-  const bool on_housing = o.housing_acceleration && m.has_alidade;
-  m.housing_coupling = on_housing ? 1.0 - 1.0 / m.p.gear_ratio : 0.0;
-  SimTK::MobilizedBody& mount = on_housing ? m.A1 : m.matter.updGround();
+  // Housing motion in the motor equation (see MachineOptions::housing_acceleration):
+  // elevation, reducers on J_A1, inertial angle theta_M + theta_A1/N_r; azimuth,
+  // reducers on the turning structure J_B, inertial angle theta_M - theta_B/N_r.
+  // A pin on the mount with coordinate theta_M - c theta_mount has inertial angle
+  // theta_M + (1 - c) theta_mount.
+  if (o.housing_acceleration) {
+    const double N = m.p.gear_ratio;
+    m.mount = m.has_alidade ? m.A1 : m.bull;
+    m.housing_coupling = m.has_alidade ? 1.0 - 1.0 / N : 1.0 + 1.0 / N;
+  }
+  SimTK::MobilizedBody& mount = o.housing_acceleration ? m.mount : m.matter.updGround();
   for (int k = 0; k < kReducers; ++k) {
     m.reducers[k] = SimTK::MobilizedBody::Pin(mount, X, rotor((1.0 - f) * ax.J_m / kReducers), X);
     if (m.has_rotors) m.rotors[k] = SimTK::MobilizedBody::Pin(mount, X, rotor(f * ax.J_m / kReducers), X);

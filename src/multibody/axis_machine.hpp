@@ -12,11 +12,12 @@
 //   continuous Z states of a custom subsystem (ControlSubsystem): line pressures
 //     P_A, P_B, the rate-loop network states xM, xM+1 (linear-model equations) and
 //     energy accumulators, so one (q, u, z) holds the whole machine.
-// As in the report, the housing-acceleration term of the motor equation (1/N_r) is
-// left out by default: each reducer coordinate is its own pin to ground. With
-// MachineOptions::housing_acceleration the reducers are pins on J_A1 whose
-// coordinate is theta_M - (1 - 1/N_r) theta_A1, so that their inertial angle is
-// theta_M + theta_A1/N_r exactly.
+// As in the report, the housing's motion in the motor equation (1/N_r) is left out
+// by default: each reducer coordinate is its own pin to ground. With
+// MachineOptions::housing_acceleration the reducers are pins on their housing, J_A1
+// in elevation (coordinate theta_M - (1 - 1/N_r) theta_A1, inertial angle
+// theta_M + theta_A1/N_r) or the turning structure J_B in azimuth (coordinate
+// theta_M - (1 + 1/N_r) theta_B, inertial angle theta_M - theta_B/N_r).
 // The SimTK namespace is never opened wholesale here: Eigen headers must stay usable beside it.
 #include <Simbody.h>
 
@@ -39,9 +40,12 @@ struct MachineOptions {
   bool linearized_orifice = true;   ///< report: linearized valve (false: sqrt-orifice edges)
   bool backlash = false;            ///< report: backlash removed by countertorque (true: dead-zone meshes)
   bool leakage = true;              ///< cross-port leakage (false: C_L = 0, D from the valve only)
-  /// Elevation: keep the housing-acceleration term of the motor equation, which the
-  /// report drops (a 1/N_r effect): each motor's inertial angle is then
-  /// theta_M + theta_A1/N_r. Modeled exactly by mounting the reducers on J_A1.
+  /// Keep the housing's motion in the motor equation, which the report drops (a
+  /// 1/N_r effect). Elevation: the housing-acceleration term, each motor's inertial
+  /// angle theta_M + theta_A1/N_r (reducers mounted on J_A1). Azimuth: the N-1/N
+  /// revolution difference, the motors riding on the turning structure so that a
+  /// motor turns N_r - 1 times in inertial space for N_r turns relative to its
+  /// housing, inertial angle theta_M - theta_B/N_r (reducers mounted on J_B).
   bool housing_acceleration = false;
   double clearance = 0.0;           ///< total output-mesh backlash beta, motor-shaft rad
   double contact_damping_ratio = 0.02;  ///< mesh contact damping as a ratio of 2 sqrt(k J_m/4)

@@ -357,29 +357,32 @@ TEST(AxisMachine, ControlMotorMeshOpensWhenTheDriveReversesAndEnergyBalances) {
   for (const auto& s : tight.samples) EXPECT_NE(s.control_mesh_contact[0], 0);
 }
 
-TEST(AxisMachine, HousingAccelerationTermMovesThePolesByOrderJmOverNrJA1) {
-  auto poles_with = [](bool housing) {
-    multibody::MachineOptions o;
-    o.housing_acceleration = housing;
-    const auto params = report_machine("dsn70m-elevation", o);
-    const multibody::AxisMachine machine(params, {});
-    const auto lin = simulation::linearize_machine(machine, 0.0);
-    const auto analytic = analysis::poles(linear::build_closed_loop(params.axis).F);
-    return std::make_pair(simulation::identify_modes(lin.eigenvalues, analytic), params);
-  };
-  const auto [off, params] = poles_with(false);
-  const auto on = poles_with(true).first;
-  double shift = 0.0;
-  for (std::size_t i = 0; i < off.matched_machine.size(); ++i)
-    shift = std::max(shift, std::abs(on.matched_machine[i] - off.matched_machine[i]) / std::max(std::abs(off.matched_machine[i]), 1.0));
-  // The motor inertia seen by the alidade through the housing term is J_m/N_r beside J_A1.
-  const double scale = params.axis.J_m / (params.gear_ratio * params.axis.J_A1);
-  std::printf("housing-acceleration term: largest pole shift %.3e (J_m/(N_r J_A1) = %.3e)\n", shift, scale);
-  EXPECT_GT(shift, 0.05 * scale);
-  EXPECT_LT(shift, 5.0 * scale);
-  for (double e : off.relative_error) EXPECT_LT(e, 1e-6);  // off: the report's model exactly
+TEST(AxisMachine, HousingMotionTermMovesThePolesByOrderJmOverNrJHousing) {
+  for (const char* name : {"dsn70m-elevation", "dsn70m-azimuth"}) {
+    auto poles_with = [name](bool housing) {
+      multibody::MachineOptions o;
+      o.housing_acceleration = housing;
+      const auto params = report_machine(name, o);
+      const multibody::AxisMachine machine(params, {});
+      const auto lin = simulation::linearize_machine(machine, 0.0);
+      const auto analytic = analysis::poles(linear::build_closed_loop(params.axis).F);
+      return std::make_pair(simulation::identify_modes(lin.eigenvalues, analytic), params);
+    };
+    const auto [off, params] = poles_with(false);
+    const auto on = poles_with(true).first;
+    double shift = 0.0;
+    for (std::size_t i = 0; i < off.matched_machine.size(); ++i)
+      shift = std::max(shift, std::abs(on.matched_machine[i] - off.matched_machine[i]) / std::max(std::abs(off.matched_machine[i]), 1.0));
+    // The motor inertia seen by the housing through the term is of order J_m/N_r
+    // beside the housing's own inertia (J_A1 in elevation, J_B in azimuth).
+    const double J_h = params.axis.has_alidade ? params.axis.J_A1 : params.axis.J_B;
+    const double scale = params.axis.J_m / (params.gear_ratio * J_h);
+    std::printf("%s, housing motion term: largest pole shift %.3e (J_m/(N_r J_housing) = %.3e)\n", name, shift, scale);
+    EXPECT_GT(shift, 0.05 * scale) << name;
+    EXPECT_LT(shift, 5.0 * scale) << name;
+    for (double e : off.relative_error) EXPECT_LT(e, 1e-6) << name;  // off: the report's model exactly
+  }
 }
-
 
 TEST(AxisMachine, PositionLoopOnTheAutocollimatorHoldsTheRfAxisUnderWind) {
   // 70-m elevation, report options, holding position 0 while a wind torque on the
@@ -428,4 +431,44 @@ TEST(AxisMachine, PositionLoopOnTheAutocollimatorHoldsTheRfAxisUnderWind) {
   EXPECT_NEAR(std::abs(split), windup, 1e-3 * windup);
   // the encoder loop does the opposite: its autocollimator is off by the wind-up
   EXPECT_NEAR(std::abs(mean(enc, autocollimator) / a_sum - mean(enc, encoder)), windup, 1e-3 * windup);
+}
+
+TEST(AxisMachine, HousingMotionGivesEachMotorItsInertialRate) {
+  // With housing_acceleration a motor's inertial rate is its rate relative to the
+  // housing (what the tachometer reads) plus the housing's: +theta_A1'/N_r in
+  // elevation, -theta_B'/N_r in azimuth (the N-1/N revolution difference). Checked
+  // through the kinetic energy of a state where only the housing and the motors move:
+  // KE = J_housing a^2/2 + J_m (w +- a/N_r)^2/2.
+  for (const char* name : {"dsn70m-elevation", "dsn70m-azimuth"}) {
+    multibody::MachineOptions o;
+    o.housing_acceleration = true;
+    const auto params = report_machine(name, o);
+    const multibody::AxisMachine machine(params, {});
+    SimTK::State s = machine.initial_state();
+    const auto& matter = machine.system().getMatterSubsystem();
+    // the reducers are the bodies not mounted on ground; their parent is the housing
+    std::vector<SimTK::MobilizedBodyIndex> reducers;
+    SimTK::MobilizedBodyIndex housing;
+    for (SimTK::MobilizedBodyIndex b(1); b < matter.getNumBodies(); ++b) {
+      const auto& mb = matter.getMobilizedBody(b);
+      if (mb.getParentMobilizedBody().getMobilizedBodyIndex() != SimTK::GroundIndex) {
+        reducers.push_back(b);
+        housing = mb.getParentMobilizedBody().getMobilizedBodyIndex();
+      }
+    }
+    ASSERT_EQ(reducers.size(), 4u) << name;
+    const bool elevation = params.axis.has_alidade;
+    EXPECT_EQ(housing, elevation ? SimTK::MobilizedBodyIndex(1 + params.axis.modes + 1) : SimTK::MobilizedBodyIndex(1)) << name;
+    const double a = 3.0, u_red = 2.0, N = params.gear_ratio;
+    matter.getMobilizedBody(housing).setOneU(s, 0, a);
+    for (auto r : reducers) matter.getMobilizedBody(r).setOneU(s, 0, u_red);
+    const multibody::MachineSample smp = machine.sample(s);
+    const double w = smp.tachometer;  // relative to the housing
+    const double J_h = elevation ? params.axis.J_A1 : params.axis.J_B;
+    const double inertial = w + (elevation ? a : -a) / N;
+    const double expected = 0.5 * J_h * a * a + 0.5 * params.axis.J_m * inertial * inertial;
+    EXPECT_NEAR(smp.kinetic, expected, 1e-12 * expected) << name;
+    // and the pin coordinates really are relative: the reducers' own u differs from w
+    EXPECT_GT(std::abs(w - u_red), 0.5 * a) << name;
+  }
 }

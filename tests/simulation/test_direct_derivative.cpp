@@ -57,6 +57,9 @@ std::vector<Case> cases() {
   h.torque_bias = true;
   h.torque_bias_profile = {10.0, 1.5, 200.0};
   c.push_back({"housing term, control-motor meshes, torque bias, 70-m elevation", "dsn70m-elevation", h, false});
+  auto az = b;
+  az.housing_acceleration = true;
+  c.push_back({"N-1/N revolution difference, backlash, 64-m azimuth", "dsn64m-azimuth", az, false});
   return c;
 }
 
