@@ -3,8 +3,10 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
+#include "analysis/frequency_response.hpp"
 #include "analysis/poles_zeros.hpp"
 #include "cli/arguments.hpp"
 #include "cli/commands.hpp"
@@ -19,7 +21,7 @@ namespace antservo::cli {
 namespace {
 const char* const kHelp =
     "usage: antservo linearize SCENARIO.yaml [--set KEY=VALUE]... [--format table|json|octave]\n"
-    "                          [--plot FILE.svg|FILE.png]\n\n"
+    "                          [--plot FILE.svg|FILE.png] [--bode FILE.svg|FILE.png]\n\n"
     "Runs the scenario to its end (the operating point: e.g. a steady slow slew with\n"
     "every mesh preloaded), takes the Jacobian of the whole machine (q, u, z) there by\n"
     "central differences, and pairs its eigenvalues with the poles of the analytic\n"
@@ -27,8 +29,12 @@ const char* const kHelp =
     "bookkeeping zeros, reducers moving against one another (+-j sqrt(K_G/J_m)), the\n"
     "mean line pressure, or 'other' (a mode the lumped model does not have, e.g. from\n"
     "an open mesh or the sqrt orifice away from the report's assumptions).\n"
-    "--format octave writes A for the control toolboxes; --plot also draws the analytic\n"
-    "poles and the machine's eigenvalues on a pole-zero map (gnuplot).\n";
+    "For a rate-command scenario the machine's frequency responses from the rate\n"
+    "command to the tachometer, encoder and autocollimator rates, C (jwI - A)^-1 B, are\n"
+    "compared with the analytic closed loop's (0.1 to 300 rad/s, 400 points).\n"
+    "--format octave writes A, B, C for the control toolboxes; --plot also draws the\n"
+    "analytic poles and the machine's eigenvalues on a pole-zero map, --bode the two\n"
+    "sets of frequency responses on a Bode plot (gnuplot).\n";
 
 const char* classify(const std::complex<double>& e, double w_diff, double mean_rate) {
   if (std::abs(e) < 1e-6) return "zero (bookkeeping state or rigid rotation)";
@@ -40,7 +46,7 @@ const char* classify(const std::complex<double>& e, double w_diff, double mean_r
 }  // namespace
 
 int run_linearize(int argc, char** argv) {
-  const Arguments args = parse(argc, argv, 2, {"--set", "--format", "--plot"});
+  const Arguments args = parse(argc, argv, 2, {"--set", "--format", "--plot", "--bode"});
   if (args.help) {
     std::cout << kHelp;
     return kExitOk;
@@ -49,12 +55,13 @@ int run_linearize(int argc, char** argv) {
   const std::string format = args.get("--format", "table");
   if (format != "table" && format != "json" && format != "octave")
     throw UsageError("--format expects table, json or octave, got '" + format + "'");
-  const std::string plot = args.get("--plot", "");
-  if (!plot.empty()) {
+  const std::string plot = args.get("--plot", ""), bode = args.get("--bode", "");
+  for (const auto& [flag, file] : {std::pair<const char*, std::string>{"--plot", plot}, {"--bode", bode}}) {
+    if (file.empty()) continue;
     try {
-      report::terminal_for(plot, 1, 1);
+      report::terminal_for(file, 1, 1);
     } catch (const report::PlotError& e) {
-      throw UsageError(std::string("--plot: ") + e.what());
+      throw UsageError(std::string(flag) + ": " + e.what());
     }
   }
   const simulation::Scenario sc = simulation::load_scenario(args.positional[0], set_overrides(args));
@@ -75,6 +82,37 @@ int run_linearize(int argc, char** argv) {
   const double mean_rate = -2.0 * ld.valve_slope / (params.drive.line.volume / params.drive.line.bulk_modulus);
   double worst = 0.0;
   for (double e : id.relative_error) worst = std::max(worst, e);
+  std::optional<simulation::FrequencyResponseComparison> fr;
+  if (!lin.position_input)
+    fr = simulation::compare_frequency_response(lin, params.axis, analysis::log_space(0.1, 300.0, 400));
+  else if (!bode.empty())
+    std::cerr << "antservo linearize: --bode needs a rate-command scenario (the analytic model has no position loop)\n";
+  if (fr && !bode.empty()) {
+    std::vector<report::BodeSeries> series;
+    for (int k = 0; k < 3; ++k)
+      for (int which = 0; which < 2; ++which) {
+        report::BodeSeries b;
+        b.name = std::string(which ? "analytic " : "machine ") + linear::to_string(static_cast<linear::Output>(k));
+        b.omega = fr->omega;
+        b.color = k + 1;
+        b.dashed = which == 1;
+        const auto& h = which ? fr->analytic[static_cast<std::size_t>(k)] : fr->machine[static_cast<std::size_t>(k)];
+        for (const auto& v : h) {
+          b.magnitude_db.push_back(20.0 * std::log10(std::max(std::abs(v), 1e-300)));
+          double ph = std::arg(v) * 180.0 / M_PI;
+          if (!b.phase_deg.empty()) ph += 360.0 * std::round((b.phase_deg.back() - ph) / 360.0);
+          b.phase_deg.push_back(ph);
+        }
+        series.push_back(std::move(b));
+      }
+    try {
+      report::write_bode_plot(bode, sc.name + ": rate command to rates, machine linearized and analytic", series);
+    } catch (const report::PlotError& e) {
+      std::cerr << "antservo linearize: " << e.what() << "\n";
+      return kExitFailure;
+    }
+    std::cerr << "antservo linearize: Bode plot written to " << bode << "\n";
+  }
   if (!plot.empty()) {
     std::ostringstream title;
     title << sc.name << ": machine linearized at t = " << res.end_time << " s";
@@ -96,6 +134,14 @@ int run_linearize(int argc, char** argv) {
       if (i) std::cout << ";\n     ";
       for (Eigen::Index j = 0; j < lin.A.cols(); ++j) std::cout << (j ? " " : "") << report::JsonWriter::number(lin.A(i, j));
     }
+    std::cout << "];\n% B = df/dv, v an offset on the " << (lin.position_input ? "position command (motor rad)" : "rate command (motor rad/s)")
+              << "\nB = [";
+    for (Eigen::Index i = 0; i < lin.B.size(); ++i) std::cout << (i ? "; " : "") << report::JsonWriter::number(lin.B(i));
+    std::cout << "];\n% C: tachometer, encoder rate, autocollimator rate (motor rad/s)\nC = [";
+    for (Eigen::Index i = 0; i < lin.C.rows(); ++i) {
+      if (i) std::cout << ";\n     ";
+      for (Eigen::Index j = 0; j < lin.C.cols(); ++j) std::cout << (j ? " " : "") << report::JsonWriter::number(lin.C(i, j));
+    }
     std::cout << "];\n";
     return kExitOk;
   }
@@ -103,6 +149,11 @@ int run_linearize(int argc, char** argv) {
     report::JsonWriter w(std::cout);
     w.begin_object().field("scenario", sc.name).field("time_s", res.end_time).field("states", static_cast<int>(lin.A.rows()));
     w.field("worst_relative_error", worst);
+    if (fr) {
+      w.key("frequency_response_worst_relative_difference").begin_object();
+      for (int k = 0; k < 3; ++k) w.field(linear::to_string(static_cast<linear::Output>(k)), fr->worst_relative_difference[static_cast<std::size_t>(k)]);
+      w.end_object();
+    }
     w.key("matched").begin_array();
     for (std::size_t i = 0; i < analytic.size(); ++i) {
       w.begin_object().key("analytic").begin_array().value(analytic[i].real()).value(analytic[i].imag()).end_array();
@@ -124,7 +175,12 @@ int run_linearize(int argc, char** argv) {
   for (std::size_t i = 0; i < analytic.size(); ++i)
     std::printf("%13.5E %13.5E  %13.5E %13.5E  %9.2e\n", analytic[i].real(), analytic[i].imag(), id.matched_machine[i].real(),
                 id.matched_machine[i].imag(), id.relative_error[i]);
-  std::printf("worst relative error %.2e\nextra machine modes:\n", worst);
+  std::printf("worst relative error %.2e\n", worst);
+  if (fr)
+    std::printf("frequency response from the rate command, 0.1 to 300 rad/s, worst difference relative to the analytic peak:\n"
+                "  tachometer %.2e, encoder %.2e, autocollimator %.2e\n",
+                fr->worst_relative_difference[0], fr->worst_relative_difference[1], fr->worst_relative_difference[2]);
+  std::printf("extra machine modes:\n");
   for (const auto& e : id.extra) std::printf("%13.5E %13.5E  %s\n", e.real(), e.imag(), classify(e, w_diff, mean_rate));
   return kExitOk;
 }

@@ -56,6 +56,7 @@ struct Summary {
   double peak_pressure = 0, peak_load_pressure = 0, peak_current = 0;
   double time_saturated = 0, settling_time = 0, max_rate_command = 0;
   double last_time = 0, worst_residual = 0, throughput = 0;
+  std::vector<std::pair<double, double>> encoder_rates;  // (t, rad/s), for the settling time
   long n = 0;
   bool prev_saturated = false;
 };
@@ -135,8 +136,10 @@ int run_simulate(int argc, char** argv) {
     sum.peak_pressure = std::max({sum.peak_pressure, s.P_A / psi, s.P_B / psi});
     sum.peak_load_pressure = std::max(sum.peak_load_pressure, std::abs(s.P_A - s.P_B) / psi);
     sum.peak_current = std::max(sum.peak_current, std::abs(s.valve_current));
-    sum.max_rate_command = std::max(sum.max_rate_command, std::abs(s.rate_command));
-    if (std::abs(s.encoder_rate - s.rate_command) > 0.02 * std::max(sum.max_rate_command, 1e-12)) sum.settling_time = s.time;
+    // the rate the scenario asks for (a position profile's rate, not the loop's output), motor rad/s
+    const double asked = (sc.position_command ? sc.command.derivative(s.time) : sc.command(s.time)) * units::kPi / 180.0 * N;
+    sum.max_rate_command = std::max(sum.max_rate_command, std::abs(asked));
+    sum.encoder_rates.emplace_back(s.time, s.encoder_rate);
     sum.worst_residual = std::max(sum.worst_residual, std::abs(residual));
     sum.throughput = s.energy_throughput;
   };
@@ -154,6 +157,20 @@ int run_simulate(int argc, char** argv) {
   if (progress_shown) std::fprintf(stderr, "\n");
   csv.flush();
 
+  // Settling time: the last time the encoder rate is outside +-2 % of the largest
+  // rate the scenario asks for around its final value, the mean over the last tenth of the run
+  // (the loop is type 0: the final rate is 0.976 of a commanded one, so the band is
+  // centred on where the rate settles, not on the command).
+  if (!sum.encoder_rates.empty()) {
+    const std::size_t n_tail = std::max<std::size_t>(1, sum.encoder_rates.size() / 10);
+    double final_rate = 0.0;
+    for (std::size_t i = sum.encoder_rates.size() - n_tail; i < sum.encoder_rates.size(); ++i) final_rate += sum.encoder_rates[i].second;
+    final_rate /= static_cast<double>(n_tail);
+    const double band = 0.02 * std::max({sum.max_rate_command, std::abs(final_rate), 1e-12});
+    sum.settling_time = sum.encoder_rates.front().first;
+    for (const auto& [t, w] : sum.encoder_rates)
+      if (std::abs(w - final_rate) > band) sum.settling_time = t;
+  }
   const std::string json_path = dir + "/summary.json";
   {
     std::ofstream js(json_path);
@@ -170,7 +187,8 @@ int run_simulate(int argc, char** argv) {
     w.field("units", "angles mdeg at the axis, pressure psi, current mA, energy J");
     w.field("peak_encoder_error_mdeg", sum.peak_enc).field("rms_encoder_error_mdeg", std::sqrt(sum.sum2_enc / n));
     w.field("peak_autocollimator_error_mdeg", sum.peak_ac).field("rms_autocollimator_error_mdeg", std::sqrt(sum.sum2_ac / n));
-    w.field("rate_settling_time_s", sum.settling_time);
+    if (sum.max_rate_command > 0.0) w.field("rate_settling_time_s", sum.settling_time);
+    else w.key("rate_settling_time_s").null();  // no rate asked (e.g. holding against wind): nothing to settle to
     w.field("peak_pressure_psi", sum.peak_pressure).field("peak_load_pressure_psi", sum.peak_load_pressure);
     w.field("peak_valve_current_mA", sum.peak_current * 1e3);
     w.field("valve_current_limit_mA", params.drive.valve.current_limit * 1e3);

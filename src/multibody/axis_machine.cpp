@@ -142,7 +142,7 @@ struct AxisMachine::Impl {
   }
   /// The rate loop's input r: the commanded rate times the feedback network's DC gain
   /// B(0) = feedback_zero/feedback_pole, so that a commanded rate is the steady rate
-  /// (the closed loop's DC gain is about 1/B(0) from r).
+  /// up to the type-0 loop's finite DC gain (0.976 of it on the Table 5 axes).
   double loop_input(double commanded_rate) const {
     return commanded_rate * p.axis.rate_loop.feedback_zero / p.axis.rate_loop.feedback_pole;
   }
@@ -450,6 +450,7 @@ AxisMachine::~AxisMachine() = default;
 const SimTK::MultibodySystem& AxisMachine::system() const { return impl_->system; }
 SimTK::MultibodySystem& AxisMachine::system() { return impl_->system; }
 const MachineParameters& AxisMachine::parameters() const { return impl_->p; }
+const MachineInputs& AxisMachine::inputs() const { return impl_->in; }
 
 SimTK::State AxisMachine::initial_state() const {
   const Impl& m = *impl_;

@@ -87,7 +87,7 @@ MachineParameters machine_parameters(const model::AxisModel& model, const linear
 /// Time functions supplied by a scenario, all at the motor shaft.
 struct MachineInputs {
   /// rad/s, the rate asked of the axis (the loop input is this times B(0), so that
-  /// the steady rate equals it), or
+  /// the steady rate equals it up to the rate loop's finite DC gain: 0.976 of it), or
   std::function<double(double)> rate_command;
   std::function<double(double)> position_command;  ///< rad (angle of the position sensor), used when set
   std::function<double(double)> position_rate;     ///< rad/s, feed-forward of the position command
@@ -155,6 +155,7 @@ class AxisMachine {
   /// Absolute tolerances per Y entry (q, u, z), scaled to each state's size.
   std::vector<double> absolute_tolerances(double scale) const;
   const MachineParameters& parameters() const;
+  const MachineInputs& inputs() const;
 
   struct Impl;  ///< the Simbody system and the force elements' shared state (opaque)
 

@@ -17,6 +17,10 @@ std::string quote(const std::string& s) {
 }
 }  // namespace
 
+namespace {
+const std::vector<std::string> kColors = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
+}  // namespace
+
 std::string terminal_for(const std::string& path, int width, int height) {
   std::ostringstream os;
   if (ends_with(path, ".svg")) os << "set terminal svg size " << width << "," << height << " dynamic background rgb 'white'";
@@ -66,14 +70,16 @@ void write_bode_plot(const std::string& path, const std::string& title, const st
     s << "EOD\n";
   }
   s << "set multiplot layout 2,1 title " << quote(title) << "\n"
-    << "set logscale x\nset grid xtics mxtics ytics\nset key top right\nset format x '10^{%T}'\n"
+    << "set logscale x\nset grid xtics mxtics ytics\nset key top right opaque box\nset format x '10^{%T}'\n"
     << "set ylabel 'amplitude, dB'\nset lmargin 12\nunset xlabel\n";
   if (!series.empty() && series.front().omega.size() >= 2)
     s << "set xrange [" << series.front().omega.front() << ":" << series.front().omega.back() << "]\n";
   auto plot = [&](int column) {
     s << "plot ";
     for (std::size_t k = 0; k < series.size(); ++k)
-      s << (k ? ", " : "") << "$d" << k << " using 1:" << column << " with lines lw 1.5 title " << quote(series[k].name);
+      s << (k ? ", " : "") << "$d" << k << " using 1:" << column << " with lines lw " << (series[k].dashed ? "2.5 dt 2" : "1.5")
+        << " lc rgb '" << kColors[static_cast<std::size_t>(series[k].color > 0 ? series[k].color - 1 : static_cast<int>(k)) % kColors.size()]
+        << "' title " << quote(series[k].name);
     s << "\n";
   };
   plot(2);
@@ -83,10 +89,6 @@ void write_bode_plot(const std::string& path, const std::string& title, const st
 
   run_gnuplot(s.str(), path);
 }
-
-namespace {
-const std::vector<std::string> kColors = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
-}  // namespace
 
 void write_pole_zero_map(const std::string& path, const std::string& title, const std::vector<RootSeries>& series) {
   std::ostringstream s;

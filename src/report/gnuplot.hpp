@@ -14,6 +14,8 @@ struct BodeSeries {
   std::vector<double> omega;      ///< rad/s
   std::vector<double> magnitude_db;
   std::vector<double> phase_deg;  ///< unwrapped
+  bool dashed = false;            ///< drawn dashed (e.g. a reference over a computed curve)
+  int color = 0;                  ///< 1-based colour index; 0: the series' own
 };
 
 class PlotError : public std::runtime_error {

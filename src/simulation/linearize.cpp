@@ -3,6 +3,10 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+
+#include "analysis/frequency_response.hpp"
+#include "linear/rate_loop_model.hpp"
 
 namespace antservo::simulation {
 
@@ -14,6 +18,8 @@ MachineLinearization linearize_machine(const multibody::AxisMachine& machine, do
     y.assign(&Y[0], &Y[0] + n);
   }
   const std::vector<double> scale = machine.absolute_tolerances(1.0);
+  // The Simbody system's own derivative (a realization per evaluation): independent
+  // of AxisMachine::derivative, which the integrations use.
   auto f = [&](const std::vector<double>& yy, Eigen::VectorXd& out) {
     s.updTime() = t;
     SimTK::Vector& Y = s.updY();
@@ -26,7 +32,12 @@ MachineLinearization linearize_machine(const multibody::AxisMachine& machine, do
   MachineLinearization L;
   L.time = t;
   L.A.resize(n, n);
+  L.C.resize(3, n);
   Eigen::VectorXd fp, fm;
+  auto outputs = [&](const std::vector<double>& yy) {
+    const multibody::MachineSample smp = machine.sample(t, yy.data());
+    return Eigen::Vector3d(smp.tachometer, smp.encoder_rate, smp.autocollimator_rate);
+  };
   for (int j = 0; j < n; ++j) {
     // step: 1e-6 of the state's size, not below 1e3 times its absolute tolerance
     const double h = 1e-6 * std::max(std::abs(y[static_cast<std::size_t>(j)]), 1e3 * scale[static_cast<std::size_t>(j)]);
@@ -36,10 +47,60 @@ MachineLinearization linearize_machine(const multibody::AxisMachine& machine, do
     f(yp, fp);
     f(ym, fm);
     L.A.col(j) = (fp - fm) / (2.0 * h);
+    L.C.col(j) = (outputs(yp) - outputs(ym)) / (2.0 * h);
   }
+  // B: the same machine with the command offset by +-h (a second machine has its own
+  // System, so its derivative is taken on the direct path).
+  const multibody::MachineInputs& in = machine.inputs();
+  L.position_input = static_cast<bool>(in.position_command);
+  const double h = 1e-6;  // motor rad/s or rad
+  auto offset = [&](double d) {
+    multibody::MachineInputs o = in;
+    if (L.position_input) {
+      auto pc = in.position_command;
+      o.position_command = [pc, d](double x) { return pc(x) + d; };
+    } else {
+      auto rc = in.rate_command;
+      o.rate_command = [rc, d](double x) { return (rc ? rc(x) : 0.0) + d; };
+    }
+    return multibody::AxisMachine(machine.parameters(), o);
+  };
+  const multibody::AxisMachine plus = offset(h), minus = offset(-h);
+  Eigen::VectorXd dp(n), dm(n);
+  plus.derivative(t, y.data(), dp.data());
+  minus.derivative(t, y.data(), dm.data());
+  L.B = (dp - dm) / (2.0 * h);
   Eigen::EigenSolver<Eigen::MatrixXd> es(L.A, false);
   for (Eigen::Index i = 0; i < n; ++i) L.eigenvalues.push_back(es.eigenvalues()(i));
   return L;
+}
+
+FrequencyResponseComparison compare_frequency_response(const MachineLinearization& lin, const linear::LumpedAxis& axis,
+                                                       const std::vector<double>& omega) {
+  if (lin.position_input)
+    throw std::invalid_argument("compare_frequency_response: the linearization is for a position command, the analytic model for a rate command");
+  FrequencyResponseComparison c;
+  c.omega = omega;
+  const analysis::FrequencyResponse machine(lin.A, lin.B, lin.C);
+  const linear::StateSpace ss = linear::build_closed_loop(axis);
+  Eigen::MatrixXd H(3, ss.states());
+  for (int k = 0; k < 3; ++k) H.row(k) = ss.h(static_cast<linear::Output>(k));
+  const double B0 = axis.rate_loop.feedback_zero / axis.rate_loop.feedback_pole;
+  const analysis::FrequencyResponse analytic(ss.F, ss.G * B0, H);
+  std::vector<std::complex<double>> ym(omega.size() * 3), ya(omega.size() * 3);
+  machine.evaluate_many(omega.data(), omega.size(), ym.data());
+  analytic.evaluate_many(omega.data(), omega.size(), ya.data());
+  for (int k = 0; k < 3; ++k) {
+    double peak = 0.0, worst = 0.0;
+    for (std::size_t i = 0; i < omega.size(); ++i) {
+      c.machine[k].push_back(ym[i * 3 + k]);
+      c.analytic[k].push_back(ya[i * 3 + k]);
+      peak = std::max(peak, std::abs(ya[i * 3 + k]));
+      worst = std::max(worst, std::abs(ym[i * 3 + k] - ya[i * 3 + k]));
+    }
+    c.worst_relative_difference[k] = peak > 0.0 ? worst / peak : worst;
+  }
+  return c;
 }
 
 ModeIdentification identify_modes(const std::vector<std::complex<double>>& machine,

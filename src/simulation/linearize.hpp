@@ -10,23 +10,47 @@
 // Includes Eigen and Simbody, so SimTK names are always qualified (its operator
 // templates break Eigen's headers when the namespace is opened).
 #include <Eigen/Dense>
+#include <array>
 #include <complex>
 #include <string>
 #include <vector>
 
+#include "linear/lumped_axis.hpp"
 #include "multibody/axis_machine.hpp"
 
 namespace antservo::simulation {
 
 struct MachineLinearization {
   Eigen::MatrixXd A;  ///< df/dy at the operating point
+  /// df/dv for an additive offset v on the command: the rate command (motor rad/s;
+  /// the loop input is v B(0), as for any commanded rate) or, when the machine runs a
+  /// position loop, the position command (motor rad).
+  Eigen::VectorXd B;
+  bool position_input = false;  ///< true: B is for the position command
+  /// Outputs by y, one row each: tachometer, encoder rate, autocollimator rate
+  /// (motor rad/s), in the order of linear::Output.
+  Eigen::MatrixXd C;
   std::vector<std::complex<double>> eigenvalues;
   double time = 0.0;
 };
 
-/// Jacobian at the state y (q, u, z) and time t; `y` from SimulationResult::final_y
-/// or the machine's initial state when empty.
+/// Jacobian at the state y (q, u, z) and time t, with the input and output matrices;
+/// `y` from SimulationResult::final_y or the machine's initial state when empty.
 MachineLinearization linearize_machine(const multibody::AxisMachine& machine, double t, std::vector<double> y = {});
+
+/// The machine's frequency responses from the rate command to the tachometer,
+/// encoder and autocollimator rates, C (j omega I - A)^-1 B, against the analytic
+/// closed-rate-loop H (j omega I - F)^-1 G B(0) of the same axis (the machine's loop
+/// input is the commanded rate times B(0)).
+struct FrequencyResponseComparison {
+  std::vector<double> omega;                                    ///< rad/s
+  std::array<std::vector<std::complex<double>>, 3> machine, analytic;  ///< by linear::Output
+  /// max over omega of |machine - analytic| / max over omega of |analytic|, by output
+  std::array<double, 3> worst_relative_difference{};
+};
+/// Requires a rate-command linearization (position_input false).
+FrequencyResponseComparison compare_frequency_response(const MachineLinearization& lin, const linear::LumpedAxis& axis,
+                                                       const std::vector<double>& omega);
 
 struct ModeIdentification {
   std::vector<std::complex<double>> matched_machine;  ///< machine eigenvalue for each analytic pole, in order

@@ -206,6 +206,9 @@ TEST(Cli, ShippedScenariosShowWhatTheirNamesSay) {
   EXPECT_TRUE(step["stayed_linear"].as<bool>());
   EXPECT_EQ(step["backlash_openings"].as<int>(), 0);
   EXPECT_LT(step["energy_residual_relative"].as<double>(), 1e-6);
+  // the step at 0.5 s settles (the structure rings at a damping ratio near 1e-3)
+  EXPECT_GT(step["rate_settling_time_s"].as<double>(), 0.5);
+  EXPECT_LT(step["rate_settling_time_s"].as<double>(), 7.0);
   const YAML::Node slew = summary("slew-70m-elevation-saturating");
   EXPECT_GT(slew["time_in_saturation_s"].as<double>(), 10.0);
   EXPECT_FALSE(slew["stayed_linear"].as<bool>());
@@ -214,6 +217,7 @@ TEST(Cli, ShippedScenariosShowWhatTheirNamesSay) {
   ASSERT_TRUE(lo["first_backlash_opening_s"].IsScalar());
   ASSERT_TRUE(hi["first_backlash_opening_s"].IsScalar());
   EXPECT_GT(lo["backlash_openings"].as<int>(), 0);
+  EXPECT_TRUE(lo["rate_settling_time_s"].IsNull());  // no command
   // Openings start when the wind passes 4 T_ct: at twice the pressure, later.
   EXPECT_GT(hi["first_backlash_opening_s"].as<double>(), lo["first_backlash_opening_s"].as<double>() + 5.0);
   // T_ct = P_ct V_ct; 4 T_ct N_r / (1.5e5 N-m/s) after the ramp starts at 1 s

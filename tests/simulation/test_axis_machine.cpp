@@ -6,9 +6,12 @@
 #include <cmath>
 #include <cstdio>
 
+#include "analysis/frequency_response.hpp"
+#include "analysis/poles_zeros.hpp"
 #include "linear/rate_loop_model.hpp"
 #include "model/model_loader.hpp"
 #include "multibody/axis_machine.hpp"
+#include "simulation/linearize.hpp"
 #include "simulation/simulate.hpp"
 
 using namespace antservo;
@@ -284,8 +287,6 @@ TEST(AxisMachine, TorqueBiasProfileKeepsTheMeshesPreloadedUnderLoad) {
   EXPECT_LT(std::abs(b.samples.back().energy_residual(b.samples.front())), 1e-6 * b.samples.back().energy_throughput);
 }
 
-#include "analysis/poles_zeros.hpp"
-#include "simulation/linearize.hpp"
 
 TEST(AxisMachine, LinearizationReproducesTheAnalyticPolesAndNamesTheExtraModes) {
   for (const char* name : {"dsn70m-elevation", "dsn64m-azimuth"}) {
@@ -322,7 +323,55 @@ TEST(AxisMachine, LinearizationReproducesTheAnalyticPolesAndNamesTheExtraModes) 
     EXPECT_EQ(zeros, 6) << name;
     EXPECT_EQ(diff, 6) << name;
     EXPECT_EQ(mean, 1) << name;
+    // Frequency responses from the rate command (B by a command offset, C by the
+    // sample's outputs) against the analytic closed loop times B(0): the extra modes
+    // are neither excited from the command nor seen at the outputs.
+    const auto fr = simulation::compare_frequency_response(lin, params.axis, analysis::log_space(0.1, 300.0, 300));
+    for (int k = 0; k < 3; ++k)
+      EXPECT_LT(fr.worst_relative_difference[static_cast<std::size_t>(k)], 1e-4)
+          << name << " " << linear::to_string(static_cast<linear::Output>(k));
+    // Near DC: the rate loop is type 0, so the steady rate falls short of the command
+    // by 1/(1 + L0), the same in the machine as in the analytic loop.
+    const auto dc = simulation::compare_frequency_response(lin, params.axis, {1e-4});
+    for (int k = 0; k < 3; ++k)
+      EXPECT_NEAR(std::abs(dc.machine[static_cast<std::size_t>(k)][0]), std::abs(dc.analytic[static_cast<std::size_t>(k)][0]), 1e-6)
+          << name << " output " << k;
   }
+}
+
+TEST(AxisMachine, FrequencyResponseComparisonSeesAnAssumptionSwitchedOff) {
+  // Leakage off (D from the valve alone) changes the drive's damping: the machine's
+  // responses must then differ from the report's analytic ones by far more than the
+  // agreement found with the assumptions on; and a position-loop linearization is
+  // refused (the analytic model has no position loop).
+  auto worst_with = [](bool leakage) {
+    multibody::MachineOptions o;
+    o.leakage = leakage;
+    const auto params = report_machine("dsn70m-elevation", o);
+    multibody::MachineInputs in;
+    in.rate_command = [](double) { return 0.5; };
+    const multibody::AxisMachine machine(params, in);
+    simulation::SimulationOptions so;
+    so.duration = 20.0;
+    so.output_interval = 0.1;
+    const auto res = simulation::simulate(machine, so, [](const multibody::MachineSample&) {});
+    EXPECT_TRUE(res.completed);
+    const auto lin = simulation::linearize_machine(machine, res.end_time, res.final_y);
+    const auto fr = simulation::compare_frequency_response(lin, params.axis, analysis::log_space(0.1, 300.0, 300));
+    return fr.worst_relative_difference[0];
+  };
+  const double on = worst_with(true), off = worst_with(false);
+  EXPECT_LT(on, 1e-4);
+  EXPECT_GT(off, 100.0 * on);
+  multibody::MachineOptions o;
+  o.position_gain = 1.0;
+  const auto params = report_machine("dsn70m-elevation", o);
+  multibody::MachineInputs in;
+  in.position_command = [](double) { return 0.0; };
+  const multibody::AxisMachine machine(params, in);
+  const auto lin = simulation::linearize_machine(machine, 0.0);
+  EXPECT_TRUE(lin.position_input);
+  EXPECT_THROW(simulation::compare_frequency_response(lin, params.axis, {1.0}), std::invalid_argument);
 }
 
 TEST(AxisMachine, ControlMotorMeshOpensWhenTheDriveReversesAndEnergyBalances) {
