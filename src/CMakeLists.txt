@@ -54,6 +54,7 @@ add_library(antservo_nonlinear STATIC
   simulation/simulate.cpp
   simulation/scenario.cpp
   simulation/linearize.cpp
+  simulation/assumption_study.cpp
 )
 target_include_directories(antservo_nonlinear PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${Simbody_INCLUDE_DIR})
 target_link_libraries(antservo_nonlinear PUBLIC antservo_physics antservo_linear antservo_cvode ${Simbody_LIBRARIES})
@@ -71,5 +72,6 @@ add_executable(antservo
   cli/command_validate.cpp
   cli/command_simulate.cpp
   cli/command_linearize.cpp
+  cli/command_assumptions.cpp
 )
 target_link_libraries(antservo PRIVATE antservo_linear antservo_nonlinear)

@@ -22,6 +22,7 @@ add_executable(antservo_nonlinear_tests
   simulation/test_axis_machine.cpp
   simulation/test_direct_derivative.cpp
   simulation/test_cvode_integrator.cpp
+  simulation/test_assumption_study.cpp
   simulation/test_scenario.cpp
 )
 target_link_libraries(antservo_nonlinear_tests PRIVATE antservo_nonlinear GTest::gtest)

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "analysis/frequency_response.hpp"
+#include "analysis/poles_zeros.hpp"
 #include "linear/rate_loop_model.hpp"
 
 namespace antservo::simulation {
@@ -39,8 +40,14 @@ MachineLinearization linearize_machine(const multibody::AxisMachine& machine, do
     return Eigen::Vector3d(smp.tachometer, smp.encoder_rate, smp.autocollimator_rate);
   };
   for (int j = 0; j < n; ++j) {
-    // step: 1e-6 of the state's size, not below 1e3 times its absolute tolerance
-    const double h = 1e-6 * std::max(std::abs(y[static_cast<std::size_t>(j)]), 1e3 * scale[static_cast<std::size_t>(j)]);
+    // Step: 1e-4 of the state's size, or of its characteristic size when it is near
+    // zero (the absolute tolerance at rtol 1e-7 over 1e-7: 0.01 rad, 0.1 rad/s,
+    // 1e7 Pa, ...). The machine's nonlinearities act over the same sizes (the sqrt
+    // orifice over the edge drops of 1e7 Pa, the dead zones over 0.01 to 0.1 rad), so
+    // the truncation error is of order (1e-4)^2 while rounding stays near
+    // 1e-16/1e-4; on the report-assumption machine, which is linear, steps of 1e-6
+    // and 1e-5 left 3e-8 and 4e-9 on the poles, 1e-4 leaves 3e-9.
+    const double h = 1e-4 * std::max(std::abs(y[static_cast<std::size_t>(j)]), 1e7 * scale[static_cast<std::size_t>(j)]);
     std::vector<double> yp = y, ym = y;
     yp[static_cast<std::size_t>(j)] += h;
     ym[static_cast<std::size_t>(j)] -= h;
@@ -80,19 +87,28 @@ FrequencyResponseComparison compare_frequency_response(const MachineLinearizatio
   if (lin.position_input)
     throw std::invalid_argument("compare_frequency_response: the linearization is for a position command, the analytic model for a rate command");
   FrequencyResponseComparison c;
-  c.omega = omega;
-  const analysis::FrequencyResponse machine(lin.A, lin.B, lin.C);
   const linear::StateSpace ss = linear::build_closed_loop(axis);
+  // The grid, plus the analytic resonances inside it: a lightly damped peak falls
+  // between grid points, and the peaks are where the differences are.
+  c.omega = omega;
+  if (!omega.empty()) {
+    const auto [lo, hi] = std::minmax_element(omega.begin(), omega.end());
+    for (const auto& p : analysis::poles(ss.F))
+      if (p.imag() > 0.0 && p.imag() >= *lo && p.imag() <= *hi) c.omega.push_back(p.imag());
+    std::sort(c.omega.begin(), c.omega.end());
+  }
+  const analysis::FrequencyResponse machine(lin.A, lin.B, lin.C);
   Eigen::MatrixXd H(3, ss.states());
   for (int k = 0; k < 3; ++k) H.row(k) = ss.h(static_cast<linear::Output>(k));
   const double B0 = axis.rate_loop.feedback_zero / axis.rate_loop.feedback_pole;
   const analysis::FrequencyResponse analytic(ss.F, ss.G * B0, H);
-  std::vector<std::complex<double>> ym(omega.size() * 3), ya(omega.size() * 3);
-  machine.evaluate_many(omega.data(), omega.size(), ym.data());
-  analytic.evaluate_many(omega.data(), omega.size(), ya.data());
+  const std::vector<double>& w = c.omega;
+  std::vector<std::complex<double>> ym(w.size() * 3), ya(w.size() * 3);
+  machine.evaluate_many(w.data(), w.size(), ym.data());
+  analytic.evaluate_many(w.data(), w.size(), ya.data());
   for (int k = 0; k < 3; ++k) {
     double peak = 0.0, worst = 0.0;
-    for (std::size_t i = 0; i < omega.size(); ++i) {
+    for (std::size_t i = 0; i < w.size(); ++i) {
       c.machine[k].push_back(ym[i * 3 + k]);
       c.analytic[k].push_back(ya[i * 3 + k]);
       peak = std::max(peak, std::abs(ya[i * 3 + k]));

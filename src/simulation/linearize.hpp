@@ -43,7 +43,7 @@ MachineLinearization linearize_machine(const multibody::AxisMachine& machine, do
 /// closed-rate-loop H (j omega I - F)^-1 G B(0) of the same axis (the machine's loop
 /// input is the commanded rate times B(0)).
 struct FrequencyResponseComparison {
-  std::vector<double> omega;                                    ///< rad/s
+  std::vector<double> omega;  ///< rad/s: the grid asked for and the analytic resonances inside it, sorted
   std::array<std::vector<std::complex<double>>, 3> machine, analytic;  ///< by linear::Output
   /// max over omega of |machine - analytic| / max over omega of |analytic|, by output
   std::array<double, 3> worst_relative_difference{};

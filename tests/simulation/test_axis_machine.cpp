@@ -288,6 +288,18 @@ TEST(AxisMachine, TorqueBiasProfileKeepsTheMeshesPreloadedUnderLoad) {
 }
 
 
+namespace {
+/// 2 max over the analytic poles of |p_machine - p| / |Re p| (first-order change of a
+/// resonance peak under a pole error; factor 2 for the second order), plus rounding.
+double resonance_bound(const simulation::ModeIdentification& id, const std::vector<std::complex<double>>& analytic) {
+  double b = 0.0;
+  for (std::size_t i = 0; i < analytic.size(); ++i)
+    if (std::abs(analytic[i].real()) > 1e-9)
+      b = std::max(b, std::abs(id.matched_machine[i] - analytic[i]) / std::abs(analytic[i].real()));
+  return 2.0 * b + 1e-9;
+}
+}  // namespace
+
 TEST(AxisMachine, LinearizationReproducesTheAnalyticPolesAndNamesTheExtraModes) {
   for (const char* name : {"dsn70m-elevation", "dsn64m-azimuth"}) {
     multibody::MachineOptions o;  // the report's assumptions: linearized orifice, no backlash
@@ -326,10 +338,14 @@ TEST(AxisMachine, LinearizationReproducesTheAnalyticPolesAndNamesTheExtraModes) 
     // Frequency responses from the rate command (B by a command offset, C by the
     // sample's outputs) against the analytic closed loop times B(0): the extra modes
     // are neither excited from the command nor seen at the outputs.
+    // At a lightly damped resonance p a pole error dp changes the response by about
+    // |dp| / |Re p| of its peak: the bound the responses must meet, from the poles.
+    const double bound = resonance_bound(id, analytic);
     const auto fr = simulation::compare_frequency_response(lin, params.axis, analysis::log_space(0.1, 300.0, 300));
     for (int k = 0; k < 3; ++k)
-      EXPECT_LT(fr.worst_relative_difference[static_cast<std::size_t>(k)], 1e-4)
+      EXPECT_LT(fr.worst_relative_difference[static_cast<std::size_t>(k)], bound)
           << name << " " << linear::to_string(static_cast<linear::Output>(k));
+    EXPECT_LT(bound, 1e-4) << name;
     // Near DC: the rate loop is type 0, so the steady rate falls short of the command
     // by 1/(1 + L0), the same in the machine as in the analytic loop.
     const auto dc = simulation::compare_frequency_response(lin, params.axis, {1e-4});
@@ -358,11 +374,13 @@ TEST(AxisMachine, FrequencyResponseComparisonSeesAnAssumptionSwitchedOff) {
     EXPECT_TRUE(res.completed);
     const auto lin = simulation::linearize_machine(machine, res.end_time, res.final_y);
     const auto fr = simulation::compare_frequency_response(lin, params.axis, analysis::log_space(0.1, 300.0, 300));
-    return fr.worst_relative_difference[0];
+    const auto analytic = analysis::poles(linear::build_closed_loop(params.axis).F);
+    return std::make_pair(fr.worst_relative_difference[0], resonance_bound(simulation::identify_modes(lin.eigenvalues, analytic), analytic));
   };
-  const double on = worst_with(true), off = worst_with(false);
-  EXPECT_LT(on, 1e-4);
-  EXPECT_GT(off, 100.0 * on);
+  const auto [on, on_bound] = worst_with(true);
+  const double off = worst_with(false).first;
+  EXPECT_LT(on, on_bound);
+  EXPECT_GT(off, 100.0 * on_bound);
   multibody::MachineOptions o;
   o.position_gain = 1.0;
   const auto params = report_machine("dsn70m-elevation", o);

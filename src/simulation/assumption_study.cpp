@@ -1,0 +1,93 @@
+#include "simulation/assumption_study.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "analysis/poles_zeros.hpp"
+#include "linear/rate_loop_model.hpp"
+#include "model/units.hpp"
+#include "simulation/linearize.hpp"
+
+namespace antservo::simulation {
+
+namespace {
+
+struct Case {
+  std::string assumption, setting;
+  Scenario scenario;
+};
+
+std::vector<Case> cases(const Scenario& base) {
+  std::vector<Case> c;
+  c.push_back({"as given", "-", base});
+  auto with = [&](const std::string& key, const std::string& setting, auto change) {
+    Scenario s = base;
+    change(s);
+    c.push_back({key, setting, s});
+  };
+  const auto& o = base.machine;
+  with("machine.orifice", o.linearized_orifice ? "sqrt" : "linearized",
+       [](Scenario& s) { s.machine.linearized_orifice = !s.machine.linearized_orifice; });
+  with("machine.leakage", o.leakage ? "false" : "true", [](Scenario& s) { s.machine.leakage = !s.machine.leakage; });
+  with("machine.housing_acceleration", o.housing_acceleration ? "false" : "true",
+       [](Scenario& s) { s.machine.housing_acceleration = !s.machine.housing_acceleration; });
+  with("machine.valve_bandwidth_hz", o.valve_bandwidth_hz > 0.0 ? "0 (ideal valve)" : "50 (the report's figure)",
+       [](Scenario& s) { s.machine.valve_bandwidth_hz = s.machine.valve_bandwidth_hz > 0.0 ? 0.0 : 50.0; });
+  const double zeta = linear::lump(base.model, base.lump).damping;
+  with("damping", zeta > 0.0 ? "0" : "0.003 (the report's best estimate)",
+       [zeta](Scenario& s) { s.lump.damping = zeta > 0.0 ? 0.0 : 0.003; });
+  with("machine.contact_damping_ratio", o.contact_damping_ratio > 0.0 ? "0" : "0.02",
+       [](Scenario& s) { s.machine.contact_damping_ratio = s.machine.contact_damping_ratio > 0.0 ? 0.0 : 0.02; });
+  if (o.backlash) {
+    with("machine.backlash", "false", [](Scenario& s) { s.machine.backlash = false; });
+  } else {
+    const bool preloaded = o.countertorque_pressure > 0.0 && o.countertorque_displacement > 0.0;
+    with("machine.backlash", preloaded ? "true, 0.02 rad clearance" : "true, 0.02 rad clearance, 1000 psi on 1.7e-6 m^3/rad",
+         [preloaded](Scenario& s) {
+           s.machine.backlash = true;
+           s.machine.clearance = 0.02;
+           if (!preloaded) {
+             s.machine.countertorque_pressure = 1000.0 * units::kPsiToPa;
+             s.machine.countertorque_displacement = 1.7e-6;
+           }
+         });
+  }
+  return c;
+}
+
+}  // namespace
+
+std::vector<AssumptionResult> assumption_study(const Scenario& scenario, const std::vector<double>& omega) {
+  if (scenario.position_command)
+    throw std::invalid_argument("the assumption study needs a rate-command scenario (the analytic model has no position loop)");
+  // The reference: the analytic closed loop of the scenario as given.
+  const linear::LumpedAxis reference = machine_parameters(scenario).axis;
+  const auto analytic = analysis::poles(linear::build_closed_loop(reference).F);
+  std::vector<AssumptionResult> out;
+  for (const Case& c : cases(scenario)) {
+    AssumptionResult r;
+    r.assumption = c.assumption;
+    r.setting = c.setting;
+    const multibody::AxisMachine machine(machine_parameters(c.scenario), c.scenario.inputs());
+    SimulationOptions so = c.scenario.simulation;
+    so.integrator = Integrator::Cvode;
+    const SimulationResult run = simulate(machine, so, [](const multibody::MachineSample&) {});
+    r.completed = run.completed;
+    r.stop_reason = run.stop_reason;
+    if (run.completed) {
+      const MachineLinearization lin = linearize_machine(machine, run.end_time, run.final_y);
+      const ModeIdentification id = identify_modes(lin.eigenvalues, analytic);
+      for (std::size_t i = 0; i < id.relative_error.size(); ++i)
+        if (id.relative_error[i] > r.largest_pole_shift || i == 0) {
+          r.largest_pole_shift = id.relative_error[i];
+          r.most_shifted_pole = analytic[i];
+          r.most_shifted_to = id.matched_machine[i];
+        }
+      r.response_difference = compare_frequency_response(lin, reference, omega).worst_relative_difference;
+    }
+    out.push_back(r);
+  }
+  return out;
+}
+
+}  // namespace antservo::simulation

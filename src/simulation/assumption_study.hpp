@@ -1,0 +1,41 @@
+#pragma once
+// What each of the report's simplifications is worth at an operating point: the
+// scenario is run to its end as given (normally with the report's assumptions on),
+// and again with one assumption switched at a time; each run's machine is
+// linearized there (linearize_machine) and its poles and rate-command frequency
+// responses are set against the analytic closed rate loop of Hill (1987) for the
+// same axis. A function of (scenario, frequency grid); the runs are independent.
+#include <array>
+#include <complex>
+#include <string>
+#include <vector>
+
+#include "simulation/scenario.hpp"
+
+namespace antservo::simulation {
+
+struct AssumptionResult {
+  std::string assumption;  ///< "as given", or the scenario key switched (e.g. "machine.leakage")
+  std::string setting;     ///< the value it was switched to, and why where it is not obvious
+  bool completed = false;  ///< the run to the operating point completed
+  std::string stop_reason;
+  /// max over the analytic poles p of |p_machine - p| / max(|p|, 1), the machine
+  /// eigenvalue paired with each (identify_modes)
+  double largest_pole_shift = 0.0;
+  std::complex<double> most_shifted_pole{0.0, 0.0};  ///< the analytic pole it belongs to
+  std::complex<double> most_shifted_to{0.0, 0.0};    ///< where the machine has it
+  /// frequency responses from the rate command: max |machine - analytic| over the
+  /// grid relative to the analytic peak, by linear::Output
+  std::array<double, 3> response_difference{};
+};
+
+/// The switches tried, each from the scenario's own setting: the orifice
+/// (linearized <-> sqrt), leakage (on <-> off), the housing-motion term (off <-> on),
+/// the valve (ideal <-> 50 Hz, the report's figure, or back to ideal), structural
+/// damping (0 <-> 0.003, the report's best estimate, or back to 0), mesh contact
+/// damping (0 <-> 0.02, or back to 0), and backlash (off <-> on with a 0.02 rad
+/// clearance; preloaded by the scenario's countertorque, or by 1000 psi on
+/// 1.7e-6 m^3/rad when it has none). Needs a rate-command scenario.
+std::vector<AssumptionResult> assumption_study(const Scenario& scenario, const std::vector<double>& omega);
+
+}  // namespace antservo::simulation

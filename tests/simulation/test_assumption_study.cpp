@@ -1,0 +1,65 @@
+// The assumption study on the shipped slow-slew scenario (report's assumptions, every
+// mesh preloaded): as given the machine is the analytic model; each switch moves
+// the poles by what its physics says.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <string>
+
+#include "analysis/frequency_response.hpp"
+#include "simulation/assumption_study.hpp"
+
+using namespace antservo;
+
+TEST(AssumptionStudy, EachSwitchMovesThePolesByWhatItsPhysicsSays) {
+  const simulation::Scenario sc =
+      simulation::load_scenario(std::string(ANTSERVO_SOURCE_DIR) + "/config/scenarios/linearize-70m-elevation-slow-slew.yaml");
+  const auto results = simulation::assumption_study(sc, analysis::log_space(0.1, 300.0, 200));
+  std::map<std::string, simulation::AssumptionResult> by;
+  for (const auto& r : results) {
+    ASSERT_TRUE(r.completed) << r.assumption << ": " << r.stop_reason;
+    by[r.assumption] = r;
+  }
+  ASSERT_EQ(by.size(), 8u);
+  auto worst_response = [](const simulation::AssumptionResult& r) {
+    return std::max({r.response_difference[0], r.response_difference[1], r.response_difference[2]});
+  };
+  // As given: the report's model (poles to the finite-difference accuracy).
+  EXPECT_LT(by["as given"].largest_pole_shift, 1e-6);
+  EXPECT_LT(worst_response(by["as given"]), 2e-5);
+  // Backlash under preload: while every mesh stays on its flank it is the same spring.
+  EXPECT_LT(by["machine.backlash"].largest_pole_shift, 1e-6);
+  EXPECT_LT(worst_response(by["machine.backlash"]), 2e-5);
+  // The sqrt orifice linearized by the machine at the calibration rate (the scenario's
+  // 0.004 deg/s is 2.0 motor rad/s): the report's linear valve to within a small
+  // operating-point offset.
+  EXPECT_LT(by["machine.orifice"].largest_pole_shift, 1e-2);
+  EXPECT_GT(by["machine.orifice"].largest_pole_shift, 1e-6);
+  // The housing term: of order J_m/(N_r J_A1) = 1.6e-3 or less.
+  EXPECT_GT(by["machine.housing_acceleration"].largest_pole_shift, 1e-5);
+  EXPECT_LT(by["machine.housing_acceleration"].largest_pole_shift, 1.6e-3);
+  // Structural damping zeta = 0.003 moves a lightly damped modal pole's real part by
+  // about zeta omega: a relative shift of order zeta, and the resonance peaks fall.
+  EXPECT_GT(by["damping"].largest_pole_shift, 0.3 * 0.003);
+  EXPECT_LT(by["damping"].largest_pole_shift, 3.0 * 0.003);
+  EXPECT_NEAR(std::abs(by["damping"].most_shifted_to.imag()), std::abs(by["damping"].most_shifted_pole.imag()),
+              0.01 * std::abs(by["damping"].most_shifted_pole.imag()));  // damped, not detuned
+  EXPECT_GT(worst_response(by["damping"]), 0.1);
+  // Leakage carries 85 % of D (README, calibration): without it the drive's damping
+  // collapses and the dominant poles move by percents.
+  EXPECT_GT(by["machine.leakage"].largest_pole_shift, 1e-2);
+  // A 50 Hz valve (314 rad/s) beside the loop's fast real pole at -37.7: a large move.
+  EXPECT_GT(by["machine.valve_bandwidth_hz"].largest_pole_shift, 1e-2);
+  // Mesh contact damping damps the alidade-gear mode: its real part grows, its
+  // frequency stays.
+  const auto& cd = by["machine.contact_damping_ratio"];
+  EXPECT_LT(cd.most_shifted_to.real(), 10.0 * cd.most_shifted_pole.real());
+  EXPECT_NEAR(std::abs(cd.most_shifted_to.imag()), std::abs(cd.most_shifted_pole.imag()), 0.05 * std::abs(cd.most_shifted_pole.imag()));
+}
+
+TEST(AssumptionStudy, APositionScenarioIsRefused) {
+  simulation::Scenario sc =
+      simulation::load_scenario(std::string(ANTSERVO_SOURCE_DIR) + "/config/scenarios/slew-70m-elevation-saturating.yaml");
+  EXPECT_THROW(simulation::assumption_study(sc, {1.0}), std::invalid_argument);
+}
