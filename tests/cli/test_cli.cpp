@@ -49,7 +49,7 @@ bool contains(const std::string& s, const std::string& part) { return s.find(par
 }  // namespace
 
 TEST(Cli, HelpForEveryCommand) {
-  for (const char* c : {"--help", "linear --help", "freqresp --help", "diagram --help", "validate --help", "simulate --help", "linearize --help"}) {
+  for (const char* c : {"--help", "linear --help", "freqresp --help", "diagram --help", "validate --help", "simulate --help", "linearize --help", "assumptions --help"}) {
     const CliRun r = run(c);
     EXPECT_EQ(r.code, 0) << c;
     EXPECT_TRUE(contains(r.out, "usage")) << c;
@@ -291,4 +291,23 @@ TEST(Cli, LinearPoleZeroMap) {
                              "closed loop, autocollimator zeros"})
     EXPECT_TRUE(contains(text, legend)) << legend;
   EXPECT_FALSE(contains(text, "open loop poles"));
+}
+
+TEST(Cli, AssumptionsStudyJsonAndErrors) {
+  const std::string scen = std::string(ANTSERVO_SOURCE_DIR) + "/config/scenarios/";
+  const CliRun r = run("assumptions " + scen + "linearize-70m-elevation-slow-slew.yaml --format json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const YAML::Node j = YAML::Load(r.stdout_text);
+  ASSERT_EQ(j["cases"].size(), 8u);
+  EXPECT_EQ(j["cases"][0]["assumption"].as<std::string>(), "as given");
+  EXPECT_LT(j["cases"][0]["largest_pole_shift"].as<double>(), 1e-6);
+  for (const auto& c : j["cases"]) {
+    EXPECT_TRUE(c["completed"].as<bool>());
+    EXPECT_TRUE(c["response_difference"]["encoder"].IsScalar());
+  }
+  const CliRun pos = run("assumptions " + scen + "slew-70m-elevation-saturating.yaml");
+  EXPECT_EQ(pos.code, 3);
+  EXPECT_TRUE(contains(pos.out, "needs a rate command")) << pos.out;
+  EXPECT_EQ(run("assumptions " + scen + "linearize-70m-elevation-slow-slew.yaml --format xml").code, 2);
+  EXPECT_EQ(run("assumptions").code, 2);
 }
