@@ -2,8 +2,10 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <iostream>
 
 #include "model/model_loader.hpp"
+#include "report/gnuplot.hpp"
 
 namespace antservo::cli {
 
@@ -114,6 +116,28 @@ ModelSelection select_model(const Arguments& args) {
   req.modes = sel.options.modes;
   sel.model = model::load_model(args.positional[0], overrides, req);
   return sel;
+}
+
+std::string plot_option(const Arguments& args, const std::string& flag) {
+  const std::string path = args.get(flag, "");
+  if (path.empty()) return path;
+  try {
+    report::terminal_for(path, 1, 1);
+  } catch (const report::PlotError& e) {
+    throw UsageError(flag + ": " + e.what());
+  }
+  return path;
+}
+
+int write_plot(const char* command, const char* what, const std::string& path, const std::function<void()>& write) {
+  try {
+    write();
+  } catch (const report::PlotError& e) {
+    std::cerr << "antservo " << command << ": " << e.what() << "\n";
+    return kExitFailure;
+  }
+  std::cerr << "antservo " << command << ": " << what << " written to " << path << "\n";
+  return kExitOk;
 }
 
 }  // namespace antservo::cli

@@ -1,5 +1,6 @@
 #pragma once
 // Command-line parsing shared by the antservo commands.
+#include <functional>
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -53,5 +54,12 @@ struct ModelSelection {
 };
 ModelSelection select_model(const Arguments& args);
 extern const char* const kModelOptionsHelp;
+
+/// The value of a plot option (--plot, --bode): empty when absent; a name not ending
+/// in .svg or .png is a UsageError, raised before any work is done.
+std::string plot_option(const Arguments& args, const std::string& flag);
+/// Runs `write` (a report::write_*_plot call) and says on stderr what was written,
+/// or why not: kExitOk, or kExitFailure when gnuplot is missing or fails.
+int write_plot(const char* command, const char* what, const std::string& path, const std::function<void()>& write);
 
 }  // namespace antservo::cli

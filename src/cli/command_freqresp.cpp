@@ -70,14 +70,7 @@ int run_freqresp(int argc, char** argv) {
   const Range range = parse_range(args.get("--omega", "0.1:1000:2000"));
   const std::string format = args.get("--format", "csv");
   if (format != "csv" && format != "json") throw UsageError("--format expects csv or json, got '" + format + "'");
-  const std::string plot = args.get("--plot", "");
-  if (!plot.empty()) {
-    try {
-      report::terminal_for(plot, 1, 1);
-    } catch (const report::PlotError& e) {
-      throw UsageError(std::string("--plot: ") + e.what());
-    }
-  }
+  const std::string plot = plot_option(args, "--plot");
 
   const ModelSelection sel = select_model(args);
   const linear::LumpedAxis axis = linear::lump(sel.model, sel.options);
@@ -144,13 +137,7 @@ int run_freqresp(int argc, char** argv) {
   if (!plot.empty()) {
     std::ostringstream title;
     title << sel.model.name << ", " << axis.modes << " modes, " << loop_s << " loop, damping " << axis.damping;
-    try {
-      report::write_bode_plot(plot, title.str(), series);
-    } catch (const report::PlotError& e) {
-      std::cerr << "antservo freqresp: " << e.what() << "\n";
-      return kExitFailure;
-    }
-    std::cerr << "antservo freqresp: Bode plot written to " << plot << "\n";
+    return write_plot("freqresp", "Bode plot", plot, [&] { report::write_bode_plot(plot, title.str(), series); });
   }
   return kExitOk;
 }

@@ -43,14 +43,7 @@ int run_linear(int argc, char** argv) {
   const std::string format = args.get("--format", "table");
   if (format != "table" && format != "json" && format != "csv" && format != "octave")
     throw UsageError("--format expects table, json, csv or octave, got '" + format + "'");
-  const std::string plot = args.get("--plot", "");
-  if (!plot.empty()) {
-    try {
-      report::terminal_for(plot, 1, 1);
-    } catch (const report::PlotError& e) {
-      throw UsageError(std::string("--plot: ") + e.what());
-    }
-  }
+  const std::string plot = plot_option(args, "--plot");
   const ModelSelection sel = select_model(args);
   const analysis::LinearAnalysis a = analysis::analyze_linear(sel.model, sel.options, loops);
   if (format == "table") report::write_linear_table(std::cout, a);
@@ -67,13 +60,7 @@ int run_linear(int argc, char** argv) {
     }
     std::ostringstream title;
     title << a.model.name << ", " << a.axis.modes << " modes, damping " << a.axis.damping;
-    try {
-      report::write_pole_zero_map(plot, title.str(), series);
-    } catch (const report::PlotError& e) {
-      std::cerr << "antservo linear: " << e.what() << "\n";
-      return kExitFailure;
-    }
-    std::cerr << "antservo linear: pole-zero map written to " << plot << "\n";
+    return write_plot("linear", "pole-zero map", plot, [&] { report::write_pole_zero_map(plot, title.str(), series); });
   }
   return kExitOk;
 }

@@ -55,15 +55,7 @@ int run_linearize(int argc, char** argv) {
   const std::string format = args.get("--format", "table");
   if (format != "table" && format != "json" && format != "octave")
     throw UsageError("--format expects table, json or octave, got '" + format + "'");
-  const std::string plot = args.get("--plot", ""), bode = args.get("--bode", "");
-  for (const auto& [flag, file] : {std::pair<const char*, std::string>{"--plot", plot}, {"--bode", bode}}) {
-    if (file.empty()) continue;
-    try {
-      report::terminal_for(file, 1, 1);
-    } catch (const report::PlotError& e) {
-      throw UsageError(std::string(flag) + ": " + e.what());
-    }
-  }
+  const std::string plot = plot_option(args, "--plot"), bode = plot_option(args, "--bode");
   const simulation::Scenario sc = simulation::load_scenario(args.positional[0], set_overrides(args));
   const multibody::MachineParameters params = simulation::machine_parameters(sc);
   const multibody::AxisMachine machine(params, sc.inputs());
@@ -105,26 +97,20 @@ int run_linearize(int argc, char** argv) {
         }
         series.push_back(std::move(b));
       }
-    try {
-      report::write_bode_plot(bode, sc.name + ": rate command to rates, machine linearized and analytic", series);
-    } catch (const report::PlotError& e) {
-      std::cerr << "antservo linearize: " << e.what() << "\n";
+    if (write_plot("linearize", "Bode plot", bode, [&] {
+          report::write_bode_plot(bode, sc.name + ": rate command to rates, machine linearized and analytic", series);
+        }) != kExitOk)
       return kExitFailure;
-    }
-    std::cerr << "antservo linearize: Bode plot written to " << bode << "\n";
   }
   if (!plot.empty()) {
     std::ostringstream title;
     title << sc.name << ": machine linearized at t = " << res.end_time << " s";
-    try {
-      report::write_pole_zero_map(plot, title.str(),
-                                  {{"analytic closed-loop poles (" + sc.model.name + ")", analytic, false},
-                                   {"machine eigenvalues", lin.eigenvalues, true}});
-    } catch (const report::PlotError& e) {
-      std::cerr << "antservo linearize: " << e.what() << "\n";
+    if (write_plot("linearize", "pole map", plot, [&] {
+          report::write_pole_zero_map(plot, title.str(),
+                                      {{"analytic closed-loop poles (" + sc.model.name + ")", analytic, false},
+                                       {"machine eigenvalues", lin.eigenvalues, true}});
+        }) != kExitOk)
       return kExitFailure;
-    }
-    std::cerr << "antservo linearize: pole map written to " << plot << "\n";
   }
 
   if (format == "octave") {

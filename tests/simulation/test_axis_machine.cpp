@@ -298,21 +298,26 @@ double resonance_bound(const simulation::ModeIdentification& id, const std::vect
       b = std::max(b, std::abs(id.matched_machine[i] - analytic[i]) / std::abs(analytic[i].real()));
   return 2.0 * b + 1e-9;
 }
+
+/// The machine linearized after 20 s of a steady slow slew (0.5 motor rad/s).
+simulation::MachineLinearization linearized_in_slow_slew(const multibody::MachineParameters& params) {
+  multibody::MachineInputs in;
+  in.rate_command = [](double) { return 0.5; };
+  const multibody::AxisMachine machine(params, in);
+  simulation::SimulationOptions so;
+  so.duration = 20.0;
+  so.output_interval = 0.1;
+  const auto res = simulation::simulate(machine, so, [](const multibody::MachineSample&) {});
+  EXPECT_TRUE(res.completed) << res.stop_reason;
+  return simulation::linearize_machine(machine, res.end_time, res.final_y);
+}
 }  // namespace
 
 TEST(AxisMachine, LinearizationReproducesTheAnalyticPolesAndNamesTheExtraModes) {
   for (const char* name : {"dsn70m-elevation", "dsn64m-azimuth"}) {
     multibody::MachineOptions o;  // the report's assumptions: linearized orifice, no backlash
     const auto params = report_machine(name, o);
-    multibody::MachineInputs in;
-    in.rate_command = [](double) { return 0.5; };  // a steady slow slew
-    const multibody::AxisMachine machine(params, in);
-    simulation::SimulationOptions so;
-    so.duration = 20.0;
-    so.output_interval = 0.1;
-    const auto res = simulation::simulate(machine, so, [](const multibody::MachineSample&) {});
-    ASSERT_TRUE(res.completed);
-    const auto lin = simulation::linearize_machine(machine, res.end_time, res.final_y);
+    const auto lin = linearized_in_slow_slew(params);
     const auto analytic = analysis::poles(linear::build_closed_loop(params.axis).F);
     const auto id = simulation::identify_modes(lin.eigenvalues, analytic);
     ASSERT_EQ(id.matched_machine.size(), analytic.size());
@@ -364,15 +369,7 @@ TEST(AxisMachine, FrequencyResponseComparisonSeesAnAssumptionSwitchedOff) {
     multibody::MachineOptions o;
     o.leakage = leakage;
     const auto params = report_machine("dsn70m-elevation", o);
-    multibody::MachineInputs in;
-    in.rate_command = [](double) { return 0.5; };
-    const multibody::AxisMachine machine(params, in);
-    simulation::SimulationOptions so;
-    so.duration = 20.0;
-    so.output_interval = 0.1;
-    const auto res = simulation::simulate(machine, so, [](const multibody::MachineSample&) {});
-    EXPECT_TRUE(res.completed);
-    const auto lin = simulation::linearize_machine(machine, res.end_time, res.final_y);
+    const auto lin = linearized_in_slow_slew(params);
     const auto fr = simulation::compare_frequency_response(lin, params.axis, analysis::log_space(0.1, 300.0, 300));
     const auto analytic = analysis::poles(linear::build_closed_loop(params.axis).F);
     return std::make_pair(fr.worst_relative_difference[0], resonance_bound(simulation::identify_modes(lin.eigenvalues, analytic), analytic));
