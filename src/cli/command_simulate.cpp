@@ -12,6 +12,7 @@
 #include "model/units.hpp"
 #include "report/gnuplot.hpp"
 #include "report/json_writer.hpp"
+#include "simulation/run_summary.hpp"
 #include "simulation/scenario.hpp"
 
 namespace antservo::cli {
@@ -51,15 +52,6 @@ void make_dirs(const std::string& dir) {
   }
 }
 
-struct Summary {
-  double peak_enc = 0, sum2_enc = 0, peak_ac = 0, sum2_ac = 0;
-  double peak_pressure = 0, peak_load_pressure = 0, peak_current = 0;
-  double time_saturated = 0, settling_time = 0, max_rate_command = 0;
-  double last_time = 0, worst_residual = 0, throughput = 0;
-  std::vector<std::pair<double, double>> encoder_rates;  // (t, rad/s), for the settling time
-  long n = 0;
-  bool prev_saturated = false;
-};
 }  // namespace
 
 int run_simulate(int argc, char** argv) {
@@ -100,48 +92,25 @@ int run_simulate(int argc, char** argv) {
   for (int k = 1; k <= 4; ++k) csv << ",control_mesh" << k << "_deflection_mrad";
   csv << ",wind_torque_axis_Nm,energy_residual_J\n";
 
-  const double N = params.gear_ratio, to_deg = units::kRadToDeg / N, to_mdeg = units::kRadToMdeg / N;
+  const double N = params.gear_ratio, to_deg = units::kRadToDeg / N;
   const double psi = units::kPsiToPa;
-  Summary sum;
-  multibody::MachineSample first;
-  bool have_first = false;
+  simulation::RunSummarizer summarizer(sc, params);
+  long rows = 0;
   const auto wall0 = std::chrono::steady_clock::now();
   bool progress_shown = false;
   auto on_sample = [&](const multibody::MachineSample& s) {
-    if (!have_first) {
-      first = s;
-      have_first = true;
-    }
-    const double enc_err = (s.position_command - s.encoder_angle) * to_mdeg;
-    const double ac_err = (s.position_command - s.autocollimator_angle) * to_mdeg;
-    const double residual = s.energy_residual(first);
+    summarizer.add(s);
     csv << s.time << ',' << s.rate_command * to_deg << ',' << s.tachometer * to_deg << ',' << s.encoder_rate * to_deg << ','
-        << s.autocollimator_rate * to_deg << ',' << s.position_command * units::kRadToDeg / N << ',' << enc_err << ','
-        << ac_err << ',' << s.P_A / psi << ',' << s.P_B / psi << ',' << s.valve_current * 1e3 << ',' << (s.saturated ? 1 : 0);
+        << s.autocollimator_rate * to_deg << ',' << s.position_command * units::kRadToDeg / N << ','
+        << summarizer.encoder_error_mdeg(s) << ',' << summarizer.autocollimator_error_mdeg(s) << ',' << s.P_A / psi << ','
+        << s.P_B / psi << ',' << s.valve_current * 1e3 << ',' << (s.saturated ? 1 : 0);
     for (double d : s.mesh_deflection) csv << ',' << d * 1e3;
     for (int c : s.mesh_contact) csv << ',' << c;
     for (double t : s.mesh_torque) csv << ',' << t;
     for (double t : s.countertorque) csv << ',' << t;
     for (double d : s.control_mesh_deflection) csv << ',' << d * 1e3;
-    csv << ',' << s.wind_torque * N << ',' << residual << '\n';
-    if (++sum.n % 100 == 0) csv.flush();
-    const double dt = s.time - sum.last_time;
-    if (sum.prev_saturated) sum.time_saturated += dt;
-    sum.prev_saturated = s.saturated;
-    sum.last_time = s.time;
-    sum.peak_enc = std::max(sum.peak_enc, std::abs(enc_err));
-    sum.peak_ac = std::max(sum.peak_ac, std::abs(ac_err));
-    sum.sum2_enc += enc_err * enc_err;
-    sum.sum2_ac += ac_err * ac_err;
-    sum.peak_pressure = std::max({sum.peak_pressure, s.P_A / psi, s.P_B / psi});
-    sum.peak_load_pressure = std::max(sum.peak_load_pressure, std::abs(s.P_A - s.P_B) / psi);
-    sum.peak_current = std::max(sum.peak_current, std::abs(s.valve_current));
-    // the rate the scenario asks for (a position profile's rate, not the loop's output), motor rad/s
-    const double asked = (sc.position_command ? sc.command.derivative(s.time) : sc.command(s.time)) * units::kPi / 180.0 * N;
-    sum.max_rate_command = std::max(sum.max_rate_command, std::abs(asked));
-    sum.encoder_rates.emplace_back(s.time, s.encoder_rate);
-    sum.worst_residual = std::max(sum.worst_residual, std::abs(residual));
-    sum.throughput = s.energy_throughput;
+    csv << ',' << s.wind_torque * N << ',' << summarizer.energy_residual(s) << '\n';
+    if (++rows % 100 == 0) csv.flush();
   };
   double last_shown = -1.0;
   auto on_progress = [&](double f) {
@@ -157,25 +126,11 @@ int run_simulate(int argc, char** argv) {
   if (progress_shown) std::fprintf(stderr, "\n");
   csv.flush();
 
-  // Settling time: the last time the encoder rate is outside +-2 % of the largest
-  // rate the scenario asks for around its final value, the mean over the last tenth of the run
-  // (the loop is type 0: the final rate is 0.976 of a commanded one, so the band is
-  // centred on where the rate settles, not on the command).
-  if (!sum.encoder_rates.empty()) {
-    const std::size_t n_tail = std::max<std::size_t>(1, sum.encoder_rates.size() / 10);
-    double final_rate = 0.0;
-    for (std::size_t i = sum.encoder_rates.size() - n_tail; i < sum.encoder_rates.size(); ++i) final_rate += sum.encoder_rates[i].second;
-    final_rate /= static_cast<double>(n_tail);
-    const double band = 0.02 * std::max({sum.max_rate_command, std::abs(final_rate), 1e-12});
-    sum.settling_time = sum.encoder_rates.front().first;
-    for (const auto& [t, w] : sum.encoder_rates)
-      if (std::abs(w - final_rate) > band) sum.settling_time = t;
-  }
+  const simulation::RunSummary sum = summarizer.finish(res);
   const std::string json_path = dir + "/summary.json";
   {
     std::ofstream js(json_path);
     report::JsonWriter w(js);
-    const double n = std::max<long>(sum.n, 1);
     w.begin_object().field("scenario", sc.name).field("file", sc.file).field("model", sc.model.name);
     w.field("integrator", simulation::to_string(sc.simulation.integrator))
         .field("derivative", sc.simulation.integrator == simulation::Integrator::Cvode
@@ -185,22 +140,21 @@ int run_simulate(int argc, char** argv) {
     w.field("end_time_s", res.end_time).field("duration_s", sc.simulation.duration);
     if (!res.completed) w.field("stop_reason", res.stop_reason);
     w.field("units", "angles mdeg at the axis, pressure psi, current mA, energy J");
-    w.field("peak_encoder_error_mdeg", sum.peak_enc).field("rms_encoder_error_mdeg", std::sqrt(sum.sum2_enc / n));
-    w.field("peak_autocollimator_error_mdeg", sum.peak_ac).field("rms_autocollimator_error_mdeg", std::sqrt(sum.sum2_ac / n));
-    if (sum.max_rate_command > 0.0) w.field("rate_settling_time_s", sum.settling_time);
+    w.field("peak_encoder_error_mdeg", sum.peak_encoder_error_mdeg).field("rms_encoder_error_mdeg", sum.rms_encoder_error_mdeg);
+    w.field("peak_autocollimator_error_mdeg", sum.peak_autocollimator_error_mdeg)
+        .field("rms_autocollimator_error_mdeg", sum.rms_autocollimator_error_mdeg);
+    if (sum.rate_settling_time_s) w.field("rate_settling_time_s", *sum.rate_settling_time_s);
     else w.key("rate_settling_time_s").null();  // no rate asked (e.g. holding against wind): nothing to settle to
-    w.field("peak_pressure_psi", sum.peak_pressure).field("peak_load_pressure_psi", sum.peak_load_pressure);
-    w.field("peak_valve_current_mA", sum.peak_current * 1e3);
-    w.field("valve_current_limit_mA", params.drive.valve.current_limit * 1e3);
-    w.field("time_in_saturation_s", sum.time_saturated);
-    w.field("saturation_entries", res.stats.saturation_entries);
-    w.field("backlash_openings", res.stats.backlash_openings).field("backlash_closings", res.stats.backlash_closings);
-    w.field("events_located", res.stats.events_located);
-    if (res.stats.first_backlash_opening >= 0) w.field("first_backlash_opening_s", res.stats.first_backlash_opening);
+    w.field("peak_pressure_psi", sum.peak_pressure_psi).field("peak_load_pressure_psi", sum.peak_load_pressure_psi);
+    w.field("peak_valve_current_mA", sum.peak_valve_current_mA).field("valve_current_limit_mA", sum.valve_current_limit_mA);
+    w.field("time_in_saturation_s", sum.time_in_saturation_s).field("saturation_entries", sum.saturation_entries);
+    w.field("backlash_openings", sum.backlash_openings).field("backlash_closings", sum.backlash_closings);
+    w.field("events_located", sum.events_located);
+    if (sum.first_backlash_opening_s) w.field("first_backlash_opening_s", *sum.first_backlash_opening_s);
     else w.key("first_backlash_opening_s").null();
-    w.field("stayed_linear", res.stats.saturation_entries == 0 && res.stats.backlash_openings == 0 && sum.time_saturated == 0.0);
-    w.field("energy_residual_J", sum.worst_residual).field("energy_throughput_J", sum.throughput);
-    w.field("energy_residual_relative", sum.throughput > 0 ? sum.worst_residual / sum.throughput : 0.0);
+    w.field("stayed_linear", sum.stayed_linear);
+    w.field("energy_residual_J", sum.energy_residual_J).field("energy_throughput_J", sum.energy_throughput_J);
+    w.field("energy_residual_relative", sum.energy_residual_relative);
     w.key("integrator_statistics").begin_object();
     w.field("steps", res.stats.steps).field("rhs_evaluations", res.stats.rhs_evaluations);
     w.field("jacobian_evaluations", res.stats.jacobian_evaluations).field("error_test_failures", res.stats.error_test_failures);
@@ -229,7 +183,8 @@ int run_simulate(int argc, char** argv) {
   std::printf("%s: %s at t = %.3f s (%s); peak encoder error %.4g mdeg, peak pressure %.0f psi, %.3f s in saturation, "
               "%d backlash openings; %ld steps, %.3f s wall\n",
               sc.name.c_str(), res.completed ? "completed" : "STOPPED", res.end_time, simulation::to_string(sc.simulation.integrator),
-              sum.peak_enc, sum.peak_pressure, sum.time_saturated, res.stats.backlash_openings, res.stats.steps, res.stats.wall_seconds);
+              sum.peak_encoder_error_mdeg, sum.peak_pressure_psi, sum.time_in_saturation_s, sum.backlash_openings, res.stats.steps,
+              res.stats.wall_seconds);
   if (!res.completed) std::fprintf(stderr, "antservo simulate: %s\n", res.stop_reason.c_str());
   std::printf("written: %s, %s, plots in %s\n", csv_path.c_str(), json_path.c_str(), dir.c_str());
   return rc;

@@ -1,0 +1,90 @@
+#include "simulation/run_summary.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "model/units.hpp"
+
+namespace antservo::simulation {
+
+RunSummarizer::RunSummarizer(const Scenario& scenario, const multibody::MachineParameters& params)
+    : sc_(scenario),
+      N_(params.gear_ratio),
+      to_mdeg_(units::kRadToMdeg / params.gear_ratio),
+      current_limit_(params.drive.valve.current_limit) {}
+
+double RunSummarizer::encoder_error_mdeg(const multibody::MachineSample& s) const {
+  return (s.position_command - s.encoder_angle) * to_mdeg_;
+}
+
+double RunSummarizer::autocollimator_error_mdeg(const multibody::MachineSample& s) const {
+  return (s.position_command - s.autocollimator_angle) * to_mdeg_;
+}
+
+double RunSummarizer::energy_residual(const multibody::MachineSample& s) const {
+  return have_first_ ? s.energy_residual(first_) : 0.0;
+}
+
+void RunSummarizer::add(const multibody::MachineSample& s) {
+  if (!have_first_) {
+    first_ = s;
+    have_first_ = true;
+  }
+  ++n_;
+  const double enc = encoder_error_mdeg(s), ac = autocollimator_error_mdeg(s);
+  if (prev_saturated_) time_saturated_ += s.time - last_time_;
+  prev_saturated_ = s.saturated;
+  last_time_ = s.time;
+  peak_enc_ = std::max(peak_enc_, std::abs(enc));
+  peak_ac_ = std::max(peak_ac_, std::abs(ac));
+  sum2_enc_ += enc * enc;
+  sum2_ac_ += ac * ac;
+  peak_pressure_ = std::max({peak_pressure_, s.P_A / units::kPsiToPa, s.P_B / units::kPsiToPa});
+  peak_load_pressure_ = std::max(peak_load_pressure_, std::abs(s.P_A - s.P_B) / units::kPsiToPa);
+  peak_current_ = std::max(peak_current_, std::abs(s.valve_current));
+  // the rate the scenario asks for (a position profile's rate, not the loop's output), motor rad/s
+  const double asked = (sc_.position_command ? sc_.command.derivative(s.time) : sc_.command(s.time)) * units::kPi / 180.0 * N_;
+  max_rate_asked_ = std::max(max_rate_asked_, std::abs(asked));
+  encoder_rates_.emplace_back(s.time, s.encoder_rate);
+  worst_residual_ = std::max(worst_residual_, std::abs(energy_residual(s)));
+  throughput_ = s.energy_throughput;
+}
+
+RunSummary RunSummarizer::finish(const SimulationResult& res) const {
+  RunSummary r;
+  r.completed = res.completed;
+  r.end_time_s = res.end_time;
+  const double n = static_cast<double>(std::max<long>(n_, 1));
+  r.peak_encoder_error_mdeg = peak_enc_;
+  r.rms_encoder_error_mdeg = std::sqrt(sum2_enc_ / n);
+  r.peak_autocollimator_error_mdeg = peak_ac_;
+  r.rms_autocollimator_error_mdeg = std::sqrt(sum2_ac_ / n);
+  if (max_rate_asked_ > 0.0 && !encoder_rates_.empty()) {
+    const std::size_t tail = std::max<std::size_t>(1, encoder_rates_.size() / 10);
+    double final_rate = 0.0;
+    for (std::size_t i = encoder_rates_.size() - tail; i < encoder_rates_.size(); ++i) final_rate += encoder_rates_[i].second;
+    final_rate /= static_cast<double>(tail);
+    const double band = 0.02 * std::max(max_rate_asked_, std::abs(final_rate));
+    double settled = encoder_rates_.front().first;
+    for (const auto& [t, w] : encoder_rates_)
+      if (std::abs(w - final_rate) > band) settled = t;
+    r.rate_settling_time_s = settled;
+  }
+  r.peak_pressure_psi = peak_pressure_;
+  r.peak_load_pressure_psi = peak_load_pressure_;
+  r.peak_valve_current_mA = peak_current_ * 1e3;
+  r.valve_current_limit_mA = current_limit_ * 1e3;
+  r.time_in_saturation_s = time_saturated_;
+  r.saturation_entries = res.stats.saturation_entries;
+  r.backlash_openings = res.stats.backlash_openings;
+  r.backlash_closings = res.stats.backlash_closings;
+  if (res.stats.first_backlash_opening >= 0.0) r.first_backlash_opening_s = res.stats.first_backlash_opening;
+  r.events_located = res.stats.events_located;
+  r.stayed_linear = r.saturation_entries == 0 && r.backlash_openings == 0 && time_saturated_ == 0.0;
+  r.energy_residual_J = worst_residual_;
+  r.energy_throughput_J = throughput_;
+  r.energy_residual_relative = throughput_ > 0.0 ? worst_residual_ / throughput_ : 0.0;
+  return r;
+}
+
+}  // namespace antservo::simulation

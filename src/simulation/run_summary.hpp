@@ -1,0 +1,62 @@
+#pragma once
+// What a user reads off a whole run of a scenario, in the units users read (mdeg and
+// deg/s at the axis, psi, mA, J): accumulated sample by sample as the run goes, then
+// finished with the run's result (event counts, integrator statistics). Used by
+// `antservo simulate` (summary.json) and `antservo sweep` (one row per run).
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include "multibody/axis_machine.hpp"
+#include "simulation/scenario.hpp"
+#include "simulation/simulate.hpp"
+
+namespace antservo::simulation {
+
+struct RunSummary {
+  bool completed = false;
+  double end_time_s = 0.0;
+  double peak_encoder_error_mdeg = 0.0, rms_encoder_error_mdeg = 0.0;
+  double peak_autocollimator_error_mdeg = 0.0, rms_autocollimator_error_mdeg = 0.0;
+  /// The last time the encoder rate is outside +-2 % of the largest rate the scenario
+  /// asks for around its final value (the mean over the last tenth of the run); the
+  /// loop is type 0, so the band is centred on where the rate settles (0.976 of a
+  /// commanded rate), not on the command. Unset when no rate is asked.
+  std::optional<double> rate_settling_time_s;
+  double peak_pressure_psi = 0.0, peak_load_pressure_psi = 0.0;
+  double peak_valve_current_mA = 0.0, valve_current_limit_mA = 0.0;
+  double time_in_saturation_s = 0.0;
+  int saturation_entries = 0, backlash_openings = 0, backlash_closings = 0;
+  std::optional<double> first_backlash_opening_s;
+  bool events_located = false;
+  /// no saturation and no backlash opening
+  bool stayed_linear = false;
+  double energy_residual_J = 0.0, energy_throughput_J = 0.0, energy_residual_relative = 0.0;
+};
+
+class RunSummarizer {
+ public:
+  RunSummarizer(const Scenario& scenario, const multibody::MachineParameters& params);
+  void add(const multibody::MachineSample& s);
+  RunSummary finish(const SimulationResult& result) const;
+
+  /// Position errors of a sample, command minus angle, mdeg at the axis.
+  double encoder_error_mdeg(const multibody::MachineSample& s) const;
+  double autocollimator_error_mdeg(const multibody::MachineSample& s) const;
+  /// Energy residual against the run's first sample (zero before any), J.
+  double energy_residual(const multibody::MachineSample& s) const;
+
+ private:
+  const Scenario& sc_;
+  double N_, to_mdeg_, current_limit_;
+  bool have_first_ = false;
+  multibody::MachineSample first_;
+  long n_ = 0;
+  double peak_enc_ = 0, sum2_enc_ = 0, peak_ac_ = 0, sum2_ac_ = 0;
+  double peak_pressure_ = 0, peak_load_pressure_ = 0, peak_current_ = 0;
+  double time_saturated_ = 0, max_rate_asked_ = 0, last_time_ = 0, worst_residual_ = 0, throughput_ = 0;
+  bool prev_saturated_ = false;
+  std::vector<std::pair<double, double>> encoder_rates_;  // (t, motor rad/s)
+};
+
+}  // namespace antservo::simulation
