@@ -74,5 +74,6 @@ add_executable(antservo
   cli/command_simulate.cpp
   cli/command_linearize.cpp
   cli/command_assumptions.cpp
+  cli/command_sweep.cpp
 )
 target_link_libraries(antservo PRIVATE antservo_linear antservo_nonlinear)

@@ -20,7 +20,8 @@ const char* const kHelp =
     "  validate   reproduce Table 6a-6c of the report\n"
     "  simulate   nonlinear simulation of a scenario (config/scenarios/*.yaml)\n"
     "  linearize  the nonlinear machine linearized at the end of a scenario, vs the analytic poles\n"
-    "  assumptions  each report simplification switched at an operating point: pole and response shifts\n\n"
+    "  assumptions  each report simplification switched at an operating point: pole and response shifts\n"
+    "  sweep      one scenario over a range of one key (e.g. the countertorque pressure)\n\n"
     "exit codes: 0 ok, 1 the command found a failure, 2 bad command line,\n"
     "            3 unusable input file (the message names file, line and key)\n";
 
@@ -49,6 +50,7 @@ int main(int argc, char** argv) {
     if (cmd == "simulate") return run_simulate(argc, argv);
     if (cmd == "linearize") return run_linearize(argc, argv);
     if (cmd == "assumptions") return run_assumptions(argc, argv);
+    if (cmd == "sweep") return run_sweep(argc, argv);
     std::cerr << "antservo: unknown command '" << cmd << "'\n\n" << kHelp;
     return kExitUsage;
   } catch (const UsageError& e) {

@@ -42,18 +42,18 @@ void run_gnuplot(const std::string& script, const std::string& path) {
 }  // namespace
 
 void write_timeseries_plot(const std::string& path, const std::string& title, const std::string& csv,
-                           const std::vector<Panel>& panels) {
+                           const std::vector<Panel>& panels, const ColumnAxis& x) {
   std::ostringstream s;
   s << terminal_for(path, 900, 260 * static_cast<int>(panels.size()) + 60) << "\nset output " << quote(path) << "\n"
-    << "set datafile separator ','\nset grid\nset key top right\nset lmargin 12\n"
-    << "set multiplot layout " << panels.size() << ",1 title " << quote(title) << "\n";
+    << "set datafile separator ','\nset datafile missing 'NaN'\nset grid\nset key top right\nset lmargin 12\n"
+    << (x.log ? "set logscale x\n" : "") << "set multiplot layout " << panels.size() << ",1 title " << quote(title) << "\n";
   for (std::size_t i = 0; i < panels.size(); ++i) {
     s << "set ylabel " << quote(panels[i].ylabel) << "\n";
-    s << (i + 1 == panels.size() ? "set xlabel 'time, s'\n" : "unset xlabel\n");
+    s << (i + 1 == panels.size() ? "set xlabel " + quote(x.label) + "\n" : std::string("unset xlabel\n"));
     s << "plot ";
     for (std::size_t k = 0; k < panels[i].columns.size(); ++k)
-      s << (k ? ", " : "") << quote(csv) << " using 1:" << panels[i].columns[k].first << " with lines lw 1.5 title "
-        << quote(panels[i].columns[k].second);
+      s << (k ? ", " : "") << quote(csv) << " using 1:" << panels[i].columns[k].first << " with "
+        << (x.points ? "linespoints pt 7 ps 0.8" : "lines") << " lw 1.5 title " << quote(panels[i].columns[k].second);
     s << "\n";
   }
   s << "unset multiplot\nset output\n";

@@ -33,9 +33,15 @@ struct Panel {
   std::string ylabel;
   std::vector<std::pair<int, std::string>> columns;  ///< column, legend
 };
-/// Stacked time-series panels from a CSV file with a header row.
+/// The x axis of a column plot: time by default; a swept value for a sweep.
+struct ColumnAxis {
+  std::string label = "time, s";
+  bool log = false;
+  bool points = false;  ///< mark each row (few rows, e.g. a sweep)
+};
+/// Stacked panels of CSV columns against column 1, from a CSV file with a header row.
 void write_timeseries_plot(const std::string& path, const std::string& title, const std::string& csv,
-                           const std::vector<Panel>& panels);
+                           const std::vector<Panel>& panels, const ColumnAxis& x = {});
 
 /// One set of roots on a pole-zero map.
 struct RootSeries {

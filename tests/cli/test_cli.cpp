@@ -49,7 +49,7 @@ bool contains(const std::string& s, const std::string& part) { return s.find(par
 }  // namespace
 
 TEST(Cli, HelpForEveryCommand) {
-  for (const char* c : {"--help", "linear --help", "freqresp --help", "diagram --help", "validate --help", "simulate --help", "linearize --help", "assumptions --help"}) {
+  for (const char* c : {"--help", "linear --help", "freqresp --help", "diagram --help", "validate --help", "simulate --help", "linearize --help", "assumptions --help", "sweep --help"}) {
     const CliRun r = run(c);
     EXPECT_EQ(r.code, 0) << c;
     EXPECT_TRUE(contains(r.out, "usage")) << c;
@@ -310,4 +310,34 @@ TEST(Cli, AssumptionsStudyJsonAndErrors) {
   EXPECT_TRUE(contains(pos.out, "needs a rate command")) << pos.out;
   EXPECT_EQ(run("assumptions " + scen + "linearize-70m-elevation-slow-slew.yaml --format xml").code, 2);
   EXPECT_EQ(run("assumptions").code, 2);
+}
+
+TEST(Cli, SweepOfTheCountertorquePressureOpensTheBacklashWhenThePreloadSays) {
+  // The wind ramp (1.5e5 N-m/s at the axis from 1 s) passes 4 T_ct = 4 P_ct V_ct
+  // (at the motor shaft, times N_r at the axis) at 1 + 4 P_ct V_ct N_r / 1.5e5 s.
+  const std::string scen = std::string(ANTSERVO_SOURCE_DIR) + "/config/scenarios/wind-ramp-70m-azimuth-ct1000psi.yaml";
+  const std::string out = tmp_dir() + "/sweep";
+  const CliRun r = run("sweep " + scen + " --vary machine.countertorque_pressure=500:2000:4 --out " + out);
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream in(out + "/sweep.csv");
+  std::string header, line;
+  std::getline(in, header);
+  EXPECT_EQ(header.rfind("machine.countertorque_pressure,completed,first_backlash_opening_s,", 0), 0u) << header;
+  int rows = 0;
+  while (std::getline(in, line)) {
+    double p = 0, completed = 0, first = 0;
+    ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf,%lf", &p, &completed, &first), 3) << line;
+    EXPECT_EQ(completed, 1.0);
+    EXPECT_NEAR(p, 500.0 + 500.0 * rows, 1e-9);
+    EXPECT_NEAR(first, 1.0 + 4.0 * p * 6894.757293168361 * 1.7e-6 * 28700.0 / 1.5e5, 0.05) << "P_ct " << p;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 4);
+  EXPECT_TRUE(std::ifstream(out + "/sweep.svg").good());
+  EXPECT_EQ(run("sweep " + scen).code, 2);                                            // --vary required
+  EXPECT_EQ(run("sweep " + scen + " --vary machine.countertorque_pressure=1:2").code, 2);  // no count
+  EXPECT_EQ(run("sweep " + scen + " --vary machine.countertorque_pressure=0:2:3 --log").code, 2);
+  const CliRun bad = run("sweep " + scen + " --vary machine.nonsense=1:2:2");
+  EXPECT_EQ(bad.code, 3);
+  EXPECT_TRUE(contains(bad.out, "nonsense")) << bad.out;
 }

@@ -1,0 +1,158 @@
+// antservo sweep: one scenario run over a range of one key's values (e.g. the
+// countertorque pressure), a summary row per run: the study of how hard the
+// countertorque should preload, or of any other setting.
+#include <sys/stat.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "cli/arguments.hpp"
+#include "cli/commands.hpp"
+#include "report/gnuplot.hpp"
+#include "report/json_writer.hpp"
+#include "simulation/run_summary.hpp"
+#include "simulation/scenario.hpp"
+
+namespace antservo::cli {
+
+namespace {
+const char* const kHelp =
+    "usage: antservo sweep SCENARIO.yaml --vary KEY=FROM:TO:COUNT [--log] [--set KEY=VALUE]...\n"
+    "                      [--out DIR] [--integrator cvode|simbody-rkm|simbody-cpodes]\n\n"
+    "Runs the scenario COUNT times with KEY (any scenario key, dotted as for --set, in the\n"
+    "scenario's units: e.g. machine.countertorque_pressure in psi) set to COUNT values\n"
+    "from FROM to TO, evenly spaced (--log: logarithmically), and writes to DIR (default\n"
+    "out/<scenario name>-sweep):\n"
+    "  sweep.csv   one row per run: the value, whether it completed, first backlash\n"
+    "              opening (s), openings, saturation entries and time, peak and rms\n"
+    "              encoder and autocollimator errors (mdeg), peak pressures (psi), rate\n"
+    "              settling time (s), energy residual relative to the throughput, wall time\n"
+    "  sweep.svg   backlash openings, first opening time and peak errors against the value\n"
+    "A run that fails keeps its row (completed 0) and the sweep goes on; exit 1 then.\n";
+
+struct Range {
+  std::string key;
+  double from = 0, to = 0;
+  int count = 0;
+};
+
+Range parse_vary(const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0) throw UsageError("--vary expects KEY=FROM:TO:COUNT, got '" + text + "'");
+  Range r;
+  r.key = text.substr(0, eq);
+  const std::string v = text.substr(eq + 1);
+  char extra = 0;
+  if (std::sscanf(v.c_str(), "%lf:%lf:%d%c", &r.from, &r.to, &r.count, &extra) != 3 || r.count < 2 || !std::isfinite(r.from) ||
+      !std::isfinite(r.to))
+    throw UsageError("--vary expects KEY=FROM:TO:COUNT with finite FROM, TO and a COUNT of at least 2, got '" + text + "'");
+  return r;
+}
+
+void make_dirs(const std::string& dir) {
+  std::string cur;
+  for (std::size_t i = 0; i <= dir.size(); ++i) {
+    if ((i == dir.size() || dir[i] == '/') && !cur.empty()) mkdir(cur.c_str(), 0755);
+    if (i < dir.size()) cur += dir[i];
+  }
+}
+
+std::string optional_number(const std::optional<double>& v) { return v ? report::JsonWriter::number(*v) : "NaN"; }
+}  // namespace
+
+int run_sweep(int argc, char** argv) {
+  const Arguments args = parse(argc, argv, 2, {"--set", "--out", "--vary", "--integrator"}, {"--log"});
+  if (args.help) {
+    std::cout << kHelp;
+    return kExitOk;
+  }
+  if (args.positional.size() != 1) throw UsageError("expected one SCENARIO.yaml");
+  if (!args.has("--vary")) throw UsageError("--vary KEY=FROM:TO:COUNT is required");
+  const Range range = parse_vary(args.get("--vary", ""));
+  const bool log = args.flags.count("--log") > 0;
+  if (log && !(range.from > 0.0 && range.to > 0.0)) throw UsageError("--log needs positive FROM and TO");
+  std::optional<simulation::Integrator> integrator;
+  if (args.has("--integrator")) {
+    try {
+      integrator = simulation::parse_integrator(args.get("--integrator", ""));
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--integrator: ") + e.what());
+    }
+  }
+  const std::vector<input::Override> base = set_overrides(args);
+  std::vector<double> values;
+  for (int k = 0; k < range.count; ++k) {
+    const double f = static_cast<double>(k) / (range.count - 1);
+    values.push_back(log ? range.from * std::pow(range.to / range.from, f) : range.from + f * (range.to - range.from));
+  }
+  // Load every variant first: a bad key or value fails before any run.
+  std::vector<simulation::Scenario> scenarios;
+  for (double v : values) {
+    std::vector<input::Override> o = base;
+    o.push_back({range.key, report::JsonWriter::number(v)});
+    scenarios.push_back(simulation::load_scenario(args.positional[0], o));
+    if (integrator) scenarios.back().simulation.integrator = *integrator;
+  }
+  const std::string dir = args.get("--out", "out/" + scenarios.front().name + "-sweep");
+  make_dirs(dir);
+  const std::string csv_path = dir + "/sweep.csv";
+  std::ofstream csv(csv_path);
+  if (!csv) {
+    std::cerr << "antservo sweep: cannot write " << csv_path << "\n";
+    return kExitFailure;
+  }
+  csv << range.key << ",completed,first_backlash_opening_s,backlash_openings,saturation_entries,time_in_saturation_s,"
+      << "peak_encoder_error_mdeg,rms_encoder_error_mdeg,peak_autocollimator_error_mdeg,rms_autocollimator_error_mdeg,"
+      << "peak_pressure_psi,peak_load_pressure_psi,rate_settling_time_s,energy_residual_relative,wall_time_s\n";
+  std::printf("%s: %s over %d values from %g to %g%s\n", scenarios.front().name.c_str(), range.key.c_str(), range.count,
+              range.from, range.to, log ? " (log)" : "");
+  std::printf("%14s %9s %14s %9s %12s %12s %12s\n", range.key.size() > 14 ? "value" : range.key.c_str(), "completed",
+              "first open, s", "openings", "peak enc mdeg", "peak ac mdeg", "peak psi");
+  int rc = kExitOk;
+  for (std::size_t k = 0; k < scenarios.size(); ++k) {
+    const simulation::Scenario& sc = scenarios[k];
+    const multibody::MachineParameters params = simulation::machine_parameters(sc);
+    const multibody::AxisMachine machine(params, sc.inputs());
+    simulation::RunSummarizer summarizer(sc, params);
+    std::fprintf(stderr, "\rrun %zu/%zu  %s = %g ", k + 1, scenarios.size(), range.key.c_str(), values[k]);
+    const simulation::SimulationResult res =
+        simulation::simulate(machine, sc.simulation, [&](const multibody::MachineSample& s) { summarizer.add(s); });
+    const simulation::RunSummary r = summarizer.finish(res);
+    if (!r.completed) {
+      rc = kExitFailure;
+      std::fprintf(stderr, "\nantservo sweep: %s = %g: %s\n", range.key.c_str(), values[k], res.stop_reason.c_str());
+    }
+    csv << report::JsonWriter::number(values[k]) << ',' << (r.completed ? 1 : 0) << ',' << optional_number(r.first_backlash_opening_s)
+        << ',' << r.backlash_openings << ',' << r.saturation_entries << ',' << r.time_in_saturation_s << ','
+        << r.peak_encoder_error_mdeg << ',' << r.rms_encoder_error_mdeg << ',' << r.peak_autocollimator_error_mdeg << ','
+        << r.rms_autocollimator_error_mdeg << ',' << r.peak_pressure_psi << ',' << r.peak_load_pressure_psi << ','
+        << optional_number(r.rate_settling_time_s) << ',' << r.energy_residual_relative << ',' << res.stats.wall_seconds << '\n';
+    csv.flush();
+    char first[32] = "-";
+    if (r.first_backlash_opening_s) std::snprintf(first, sizeof first, "%.3f", *r.first_backlash_opening_s);
+    std::printf("%14.6g %9s %14s %9d %12.4g %12.4g %12.0f\n", values[k], r.completed ? "yes" : "NO", first, r.backlash_openings,
+                r.peak_encoder_error_mdeg, r.peak_autocollimator_error_mdeg, r.peak_pressure_psi);
+    std::fflush(stdout);
+  }
+  std::fprintf(stderr, "\n");
+  csv.close();
+  const std::string svg = dir + "/sweep.svg";
+  const std::string title = scenarios.front().name + ": " + range.key;
+  // The plot helper takes time series against column 1; here column 1 is the swept value.
+  if (write_plot("sweep", "plot", svg, [&] {
+        report::write_timeseries_plot(svg, title, csv_path,
+                                      {{"backlash openings", {{4, "openings"}}},
+                                       {"first opening, s", {{3, "first backlash opening"}}},
+                                       {"peak error, mdeg", {{7, "encoder"}, {9, "autocollimator"}}}},
+                                      report::ColumnAxis{range.key, log, true});
+      }) != kExitOk)
+    rc = kExitFailure;
+  std::printf("written: %s, %s\n", csv_path.c_str(), svg.c_str());
+  return rc;
+}
+
+}  // namespace antservo::cli
