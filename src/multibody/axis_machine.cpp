@@ -82,8 +82,9 @@ struct AxisMachine::Impl {
   /// The body the hydraulic motor turns: the control-motor rotor when modeled.
   const SimTK::MobilizedBody& motor(int k) const { return has_rotors ? rotors[k] : reducers[k]; }
   // Housing-mounted bodies (reducers, rotors): their motor angle relative to the
-  // housing theta_M = q + c theta_A1, c = 1 - 1/N_r when they are pins on J_A1
-  // (housing acceleration kept), c = 0 when they are pins to ground.
+  // housing theta_M = q + c theta_mount with the housing-motion term kept (pins on
+  // J_A1, c = 1 - 1/N_r, in elevation; on J_B, c = 1 + 1/N_r, in azimuth), c = 0 when
+  // they are pins to ground.
   double housing_coupling = 0.0;
   SimTK::MobilizedBody mount;  // the body the reducers are pins on when housing_coupling != 0 (J_A1 or J_B)
   double mq(const SimTK::MobilizedBody& b, const View& s) const {
@@ -92,7 +93,7 @@ struct AxisMachine::Impl {
   double mu(const SimTK::MobilizedBody& b, const View& s) const {
     return housing_coupling == 0.0 ? u(b, s) : u(b, s) + housing_coupling * u(mount, s);
   }
-  /// A torque on theta_M: T on the body's own mobility and c T on J_A1 (virtual work).
+  /// A torque on theta_M: T on the body's own mobility and c T on the mount (virtual work).
   void apply_motor(const SimTK::MobilizedBody& b, double torque, double* mobility) const {
     apply(b, torque, mobility);
     if (housing_coupling != 0.0) apply(mount, housing_coupling * torque, mobility);
