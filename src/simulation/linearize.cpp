@@ -60,7 +60,7 @@ MachineLinearization linearize_machine(const multibody::AxisMachine& machine, do
   // System, so its derivative is taken on the direct path).
   const multibody::MachineInputs& in = machine.inputs();
   L.position_input = static_cast<bool>(in.position_command);
-  const double h = 1e-6;  // motor rad/s or rad
+  const double h = 1e-4;  // motor rad/s or rad: the command enters linearly (short of a rate limit)
   auto offset = [&](double d) {
     multibody::MachineInputs o = in;
     if (L.position_input) {
