@@ -1,11 +1,14 @@
 #include "cli/arguments.hpp"
 
+#include <sys/stat.h>
+
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
 
 #include "model/model_loader.hpp"
 #include "report/gnuplot.hpp"
+#include "simulation/simulate.hpp"
 
 namespace antservo::cli {
 
@@ -116,6 +119,23 @@ ModelSelection select_model(const Arguments& args) {
   req.modes = sel.options.modes;
   sel.model = model::load_model(args.positional[0], overrides, req);
   return sel;
+}
+
+void make_directories(const std::string& dir) {
+  std::string cur;
+  for (std::size_t i = 0; i <= dir.size(); ++i) {
+    if ((i == dir.size() || dir[i] == '/') && !cur.empty()) mkdir(cur.c_str(), 0755);
+    if (i < dir.size()) cur += dir[i];
+  }
+}
+
+std::optional<simulation::Integrator> integrator_option(const Arguments& args) {
+  if (!args.has("--integrator")) return std::nullopt;
+  try {
+    return simulation::parse_integrator(args.get("--integrator", ""));
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--integrator: ") + e.what());
+  }
 }
 
 std::string plot_option(const Arguments& args, const std::string& flag) {

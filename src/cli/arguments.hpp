@@ -2,6 +2,7 @@
 // Command-line parsing shared by the antservo commands.
 #include <functional>
 #include <map>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -10,6 +11,10 @@
 #include "linear/lumped_axis.hpp"
 #include "model/axis_model.hpp"
 #include "model/yaml_util.hpp"
+
+namespace antservo::simulation {
+enum class Integrator;  // simulation/simulate.hpp
+}
 
 namespace antservo::cli {
 
@@ -54,6 +59,12 @@ struct ModelSelection {
 };
 ModelSelection select_model(const Arguments& args);
 extern const char* const kModelOptionsHelp;
+
+/// Creates `dir` and its missing parents (an existing one is fine).
+void make_directories(const std::string& dir);
+
+/// --integrator, when given; a bad name is a UsageError.
+std::optional<simulation::Integrator> integrator_option(const Arguments& args);
 
 /// The value of a plot option (--plot, --bode): empty when absent; a name not ending
 /// in .svg or .png is a UsageError, raised before any work is done.

@@ -1,6 +1,4 @@
 // antservo simulate: the nonlinear machine over a scenario, written as it goes.
-#include <sys/stat.h>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -42,16 +40,6 @@ const char* const kHelp =
     "                       Simbody's constant M^-1) or simbody-realize (a Simbody\n"
     "                       realization per evaluation); the two agree to rounding\n";
 
-void make_dirs(const std::string& dir) {
-  std::string cur;
-  for (std::size_t i = 0; i <= dir.size(); ++i) {
-    if (i == dir.size() || dir[i] == '/') {
-      if (!cur.empty()) mkdir(cur.c_str(), 0755);
-    }
-    if (i < dir.size()) cur += dir[i];
-  }
-}
-
 }  // namespace
 
 int run_simulate(int argc, char** argv) {
@@ -62,13 +50,7 @@ int run_simulate(int argc, char** argv) {
   }
   if (args.positional.size() != 1) throw UsageError("expected one SCENARIO.yaml");
   simulation::Scenario sc = simulation::load_scenario(args.positional[0], set_overrides(args));
-  if (args.has("--integrator")) {
-    try {
-      sc.simulation.integrator = simulation::parse_integrator(args.get("--integrator", ""));
-    } catch (const std::invalid_argument& e) {
-      throw UsageError(std::string("--integrator: ") + e.what());
-    }
-  }
+  if (const auto integ = integrator_option(args)) sc.simulation.integrator = *integ;
   if (args.has("--derivative")) {
     try {
       sc.simulation.derivative = simulation::parse_derivative_path(args.get("--derivative", ""));
@@ -79,7 +61,7 @@ int run_simulate(int argc, char** argv) {
   const multibody::MachineParameters params = simulation::machine_parameters(sc);
   const multibody::AxisMachine machine(params, sc.inputs());
   const std::string dir = args.get("--out", "out/" + sc.name);
-  make_dirs(dir);
+  make_directories(dir);
   const std::string csv_path = dir + "/timeseries.csv";
   std::ofstream csv(csv_path);
   if (!csv) throw std::runtime_error("cannot write " + csv_path);

@@ -1,8 +1,6 @@
 // antservo sweep: one scenario run over a range of one key's values (e.g. the
 // countertorque pressure), a summary row per run: the study of how hard the
 // countertorque should preload, or of any other setting.
-#include <sys/stat.h>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -53,14 +51,6 @@ Range parse_vary(const std::string& text) {
   return r;
 }
 
-void make_dirs(const std::string& dir) {
-  std::string cur;
-  for (std::size_t i = 0; i <= dir.size(); ++i) {
-    if ((i == dir.size() || dir[i] == '/') && !cur.empty()) mkdir(cur.c_str(), 0755);
-    if (i < dir.size()) cur += dir[i];
-  }
-}
-
 std::string optional_number(const std::optional<double>& v) { return v ? report::JsonWriter::number(*v) : "NaN"; }
 }  // namespace
 
@@ -75,14 +65,7 @@ int run_sweep(int argc, char** argv) {
   const Range range = parse_vary(args.get("--vary", ""));
   const bool log = args.flags.count("--log") > 0;
   if (log && !(range.from > 0.0 && range.to > 0.0)) throw UsageError("--log needs positive FROM and TO");
-  std::optional<simulation::Integrator> integrator;
-  if (args.has("--integrator")) {
-    try {
-      integrator = simulation::parse_integrator(args.get("--integrator", ""));
-    } catch (const std::invalid_argument& e) {
-      throw UsageError(std::string("--integrator: ") + e.what());
-    }
-  }
+  const std::optional<simulation::Integrator> integrator = integrator_option(args);
   const std::vector<input::Override> base = set_overrides(args);
   std::vector<double> values;
   for (int k = 0; k < range.count; ++k) {
@@ -98,7 +81,7 @@ int run_sweep(int argc, char** argv) {
     if (integrator) scenarios.back().simulation.integrator = *integrator;
   }
   const std::string dir = args.get("--out", "out/" + scenarios.front().name + "-sweep");
-  make_dirs(dir);
+  make_directories(dir);
   const std::string csv_path = dir + "/sweep.csv";
   std::ofstream csv(csv_path);
   if (!csv) {
