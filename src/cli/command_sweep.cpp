@@ -20,7 +20,8 @@ namespace antservo::cli {
 namespace {
 const char* const kHelp =
     "usage: antservo sweep SCENARIO.yaml --vary KEY=FROM:TO:COUNT [--log] [--set KEY=VALUE]...\n"
-    "                      [--out DIR] [--integrator cvode|simbody-rkm|simbody-cpodes]\n\n"
+    "                      [--out DIR] [--plot FILE.svg|FILE.png]\n"
+    "                      [--integrator cvode|simbody-rkm|simbody-cpodes]\n\n"
     "Runs the scenario COUNT times with KEY (any scenario key, dotted as for --set, in the\n"
     "scenario's units: e.g. machine.countertorque_pressure in psi) set to COUNT values\n"
     "from FROM to TO, evenly spaced (--log: logarithmically), and writes to DIR (default\n"
@@ -30,6 +31,7 @@ const char* const kHelp =
     "              encoder and autocollimator errors (mdeg), peak pressures (psi), rate\n"
     "              settling time (s), energy residual relative to the throughput, wall time\n"
     "  sweep.svg   backlash openings, first opening time and peak errors against the value\n"
+    "              (or the --plot file)\n"
     "A run that fails keeps its row (completed 0) and the sweep goes on; exit 1 then.\n";
 
 struct Range {
@@ -55,7 +57,7 @@ std::string optional_number(const std::optional<double>& v) { return v ? report:
 }  // namespace
 
 int run_sweep(int argc, char** argv) {
-  const Arguments args = parse(argc, argv, 2, {"--set", "--out", "--vary", "--integrator"}, {"--log"});
+  const Arguments args = parse(argc, argv, 2, {"--set", "--out", "--vary", "--integrator", "--plot"}, {"--log"});
   if (args.help) {
     std::cout << kHelp;
     return kExitOk;
@@ -66,6 +68,7 @@ int run_sweep(int argc, char** argv) {
   const bool log = args.flags.count("--log") > 0;
   if (log && !(range.from > 0.0 && range.to > 0.0)) throw UsageError("--log needs positive FROM and TO");
   const std::optional<simulation::Integrator> integrator = integrator_option(args);
+  const std::string plot = plot_option(args, "--plot");
   const std::vector<input::Override> base = set_overrides(args);
   std::vector<double> values;
   for (int k = 0; k < range.count; ++k) {
@@ -123,7 +126,7 @@ int run_sweep(int argc, char** argv) {
   }
   std::fprintf(stderr, "\n");
   csv.close();
-  const std::string svg = dir + "/sweep.svg";
+  const std::string svg = plot.empty() ? dir + "/sweep.svg" : plot;
   const std::string title = scenarios.front().name + ": " + range.key;
   // The plot helper takes time series against column 1; here column 1 is the swept value.
   if (write_plot("sweep", "plot", svg, [&] {
@@ -131,7 +134,8 @@ int run_sweep(int argc, char** argv) {
                                       {{"backlash openings", {{4, "openings"}}},
                                        {"first opening, s", {{3, "first backlash opening"}}},
                                        {"peak error, mdeg", {{7, "encoder"}, {9, "autocollimator"}}}},
-                                      report::ColumnAxis{range.key, log, true});
+                                      report::ColumnAxis{range.key, log, true, std::min(range.from, range.to),
+                                                         std::max(range.from, range.to)});
       }) != kExitOk)
     rc = kExitFailure;
   std::printf("written: %s, %s\n", csv_path.c_str(), svg.c_str());

@@ -45,8 +45,10 @@ void write_timeseries_plot(const std::string& path, const std::string& title, co
                            const std::vector<Panel>& panels, const ColumnAxis& x) {
   std::ostringstream s;
   s << terminal_for(path, 900, 260 * static_cast<int>(panels.size()) + 60) << "\nset output " << quote(path) << "\n"
-    << "set datafile separator ','\nset datafile missing 'NaN'\nset grid\nset key top right\nset lmargin 12\n"
-    << (x.log ? "set logscale x\n" : "") << "set multiplot layout " << panels.size() << ",1 title " << quote(title) << "\n";
+    << "set termoption noenhanced\nset datafile separator ','\nset datafile missing 'NaN'\nset grid\nset key top right\nset lmargin 12\n"
+    << (x.log ? "set logscale x\n" : "");
+  if (x.from < x.to) s << "set xrange [" << x.from << ":" << x.to << "]\n";
+  s << "set multiplot layout " << panels.size() << ",1 title " << quote(title) << "\n";
   for (std::size_t i = 0; i < panels.size(); ++i) {
     s << "set ylabel " << quote(panels[i].ylabel) << "\n";
     s << (i + 1 == panels.size() ? "set xlabel " + quote(x.label) + "\n" : std::string("unset xlabel\n"));
@@ -93,7 +95,7 @@ void write_bode_plot(const std::string& path, const std::string& title, const st
 void write_pole_zero_map(const std::string& path, const std::string& title, const std::vector<RootSeries>& series) {
   std::ostringstream s;
   s.precision(12);
-  s << terminal_for(path, 1200, 700) << "\nset output " << quote(path) << "\n";
+  s << terminal_for(path, 1200, 700) << "\nset output " << quote(path) << "\nset termoption noenhanced\n";
   bool any_polar = false;
   for (std::size_t k = 0; k < series.size(); ++k) {
     s << "$s" << k << " << EOD\n";

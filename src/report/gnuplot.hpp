@@ -38,6 +38,7 @@ struct ColumnAxis {
   std::string label = "time, s";
   bool log = false;
   bool points = false;  ///< mark each row (few rows, e.g. a sweep)
+  double from = 0.0, to = 0.0;  ///< the range of every panel (from < to); autoscaled otherwise
 };
 /// Stacked panels of CSV columns against column 1, from a CSV file with a header row.
 void write_timeseries_plot(const std::string& path, const std::string& title, const std::string& csv,
