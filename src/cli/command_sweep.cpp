@@ -1,6 +1,8 @@
 // antservo sweep: one scenario run over a range of one key's values (e.g. the
 // countertorque pressure), a summary row per run: the study of how hard the
 // countertorque should preload, or of any other setting.
+#include <unistd.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -99,12 +101,13 @@ int run_sweep(int argc, char** argv) {
   std::printf("%14s %9s %14s %9s %12s %12s %12s\n", range.key.size() > 14 ? "value" : range.key.c_str(), "completed",
               "first open, s", "openings", "peak enc mdeg", "peak ac mdeg", "peak psi");
   int rc = kExitOk;
+  const bool progress = isatty(fileno(stderr)) != 0;  // a progress line for a person watching, not for a log
   for (std::size_t k = 0; k < scenarios.size(); ++k) {
     const simulation::Scenario& sc = scenarios[k];
     const multibody::MachineParameters params = simulation::machine_parameters(sc);
     const multibody::AxisMachine machine(params, sc.inputs());
     simulation::RunSummarizer summarizer(sc, params);
-    std::fprintf(stderr, "\rrun %zu/%zu  %s = %g ", k + 1, scenarios.size(), range.key.c_str(), values[k]);
+    if (progress) std::fprintf(stderr, "\rrun %zu/%zu  %s = %g ", k + 1, scenarios.size(), range.key.c_str(), values[k]);
     const simulation::SimulationResult res =
         simulation::simulate(machine, sc.simulation, [&](const multibody::MachineSample& s) { summarizer.add(s); });
     const simulation::RunSummary r = summarizer.finish(res);
@@ -124,7 +127,7 @@ int run_sweep(int argc, char** argv) {
                 r.peak_encoder_error_mdeg, r.peak_autocollimator_error_mdeg, r.peak_pressure_psi);
     std::fflush(stdout);
   }
-  std::fprintf(stderr, "\n");
+  if (progress) std::fprintf(stderr, "\n");
   csv.close();
   const std::string svg = plot.empty() ? dir + "/sweep.svg" : plot;
   const std::string title = scenarios.front().name + ": " + range.key;

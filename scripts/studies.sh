@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Builds antservo and runs the studies built on the linearization and the machine,
+# into out/studies/:
+#   - the machine linearized in a slow slew against the analytic closed loop
+#     (table, pole map, Bode plot, Octave A/B/C);
+#   - what each of the report's simplifications moves there (table and JSON);
+#   - the countertorque pressure swept on the wind ramp (CSV and plot).
+# Usage: ./scripts/studies.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+./scripts/install-deps.sh
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build build -j"$(nproc)" --target antservo
+exe=build/src/antservo
+out=out/studies
+mkdir -p "$out"
+slow=config/scenarios/linearize-70m-elevation-slow-slew.yaml
+"$exe" linearize "$slow" --plot "$out/linearized-poles.svg" --bode "$out/linearized-bode.svg" | tee "$out/linearized.txt"
+"$exe" linearize "$slow" --format octave > "$out/linearized_machine.m"
+"$exe" assumptions "$slow" | tee "$out/assumptions.txt"
+"$exe" assumptions "$slow" --format json > "$out/assumptions.json"
+"$exe" sweep config/scenarios/wind-ramp-70m-azimuth-ct1000psi.yaml \
+  --vary machine.countertorque_pressure=500:3000:11 --out "$out/countertorque-sweep"
+echo "studies: written to $out/"
