@@ -2,7 +2,7 @@
 // saturating slew with backlash events (config/scenarios/slew-70m-elevation-saturating.yaml),
 // on one core: wall time, real-time factor and integrator statistics for CVODE
 // (with event location) on its two derivative paths (direct, and a Simbody
-// realization per evaluation) beside the same run with Simbody's Runge-Kutta-Merson
+// realization per evaluation) and with SUNDIALS' own dense LU, beside the same run with Simbody's Runge-Kutta-Merson
 // integrator. Each run is repeated and the fastest and median wall times are
 // printed (this machine's timings vary by +-30 % from run to run). A timed run that
 // prints its figures; run it as
@@ -23,6 +23,7 @@ struct Run {
   const char* name;
   simulation::Integrator integrator;
   simulation::DerivativePath derivative;
+  simulation::DenseSolver lu = simulation::DenseSolver::Eigen;
 };
 }  // namespace
 
@@ -30,10 +31,11 @@ int main(int argc, char** argv) {
   std::string file = std::string(ANTSERVO_SOURCE_DIR) + "/config/scenarios/slew-70m-elevation-saturating.yaml";
   const std::vector<Run> all = {
       {"cvode", simulation::Integrator::Cvode, simulation::DerivativePath::Direct},
+      {"cvode-sundials-lu", simulation::Integrator::Cvode, simulation::DerivativePath::Direct, simulation::DenseSolver::Sundials},
       {"cvode-realize", simulation::Integrator::Cvode, simulation::DerivativePath::SimbodyRealize},
       {"simbody-rkm", simulation::Integrator::SimbodyRKM, simulation::DerivativePath::SimbodyRealize},
       {"simbody-cpodes", simulation::Integrator::SimbodyCPodes, simulation::DerivativePath::SimbodyRealize}};
-  std::vector<Run> runs(all.begin(), all.begin() + 3);
+  std::vector<Run> runs(all.begin(), all.begin() + 4);
   int repeat = 3;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -41,7 +43,8 @@ int main(int argc, char** argv) {
       const std::string name = argv[++i];
       const auto it = std::find_if(all.begin(), all.end(), [&](const Run& r) { return name == r.name; });
       if (it == all.end()) {
-        std::fprintf(stderr, "--only: unknown run '%s' (cvode, cvode-realize, simbody-rkm, simbody-cpodes)\n", name.c_str());
+        std::fprintf(stderr, "--only: unknown run '%s' (cvode, cvode-sundials-lu, cvode-realize, simbody-rkm, simbody-cpodes)\n",
+                     name.c_str());
         return 2;
       }
       runs = {*it};
@@ -50,7 +53,8 @@ int main(int argc, char** argv) {
     } else if (!a.empty() && a[0] != '-') {
       file = a;
     } else {
-      std::fprintf(stderr, "usage: bench_simulation [SCENARIO.yaml] [--only cvode|cvode-realize|simbody-rkm|simbody-cpodes] [--repeat N]\n");
+      std::fprintf(stderr, "usage: bench_simulation [SCENARIO.yaml] [--only cvode|cvode-sundials-lu|cvode-realize|simbody-rkm|simbody-cpodes] "
+                   "[--repeat N]\n");
       return 2;
     }
   }
@@ -64,6 +68,7 @@ int main(int argc, char** argv) {
   for (const Run& run : runs) {
     sc.simulation.integrator = run.integrator;
     sc.simulation.derivative = run.derivative;
+    sc.simulation.dense_solver = run.lu;
     std::vector<double> walls;
     simulation::SimulationResult res;
     for (int k = 0; k < repeat; ++k) {
@@ -73,14 +78,14 @@ int main(int argc, char** argv) {
     std::sort(walls.begin(), walls.end());
     const double best = walls.front(), median = walls[walls.size() / 2];
     const auto& st = res.stats;
-    std::printf("%-14s %s: wall %.3f s (median %.3f), real-time factor %.0f (median %.0f), %ld steps, %ld rhs, "
+    std::printf("%-17s %s: wall %.3f s (median %.3f), real-time factor %.0f (median %.0f), %ld steps, %ld rhs, "
                 "%ld jacobians, %ld error-test failures, %ld event stops, %d backlash openings, %d saturation entries%s\n",
                 run.name, res.completed ? "completed" : "STOPPED", best, median, res.end_time / best, res.end_time / median,
                 st.steps, st.rhs_evaluations, st.jacobian_evaluations, st.error_test_failures, st.root_stops,
                 st.backlash_openings, st.saturation_entries,
                 run.integrator == simulation::Integrator::Cvode ? "" : " (no event location: events counted from the samples)");
     if (reference == 0.0) reference = median;
-    else std::printf("               median wall time / %s's = %.2f\n", runs.front().name, median / reference);
+    else std::printf("                  median wall time / %s's = %.2f\n", runs.front().name, median / reference);
   }
   std::printf("goal: CVODE at least 200 times faster than real time\n");
   return 0;
