@@ -3,6 +3,7 @@
 #include <sys/stat.h>
 
 #include <cmath>
+#include <csignal>
 #include <cstdlib>
 #include <iostream>
 
@@ -120,6 +121,29 @@ ModelSelection select_model(const Arguments& args) {
   sel.model = model::load_model(args.positional[0], overrides, req);
   return sel;
 }
+
+namespace {
+std::atomic<bool> g_interrupted{false};
+// The first signal asks for a stop; a second one, while the stop is under way,
+// takes the default action (the process ends).
+extern "C" void on_interrupt(int sig) {
+  if (g_interrupted.exchange(true)) {
+    std::signal(sig, SIG_DFL);
+    std::raise(sig);
+  }
+}
+}  // namespace
+
+InterruptGuard::InterruptGuard() {
+  g_interrupted.store(false);
+  std::signal(SIGINT, on_interrupt);
+  std::signal(SIGTERM, on_interrupt);
+}
+InterruptGuard::~InterruptGuard() {
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+}
+const std::atomic<bool>* InterruptGuard::flag() const { return &g_interrupted; }
 
 void make_directories(const std::string& dir) {
   std::string cur;

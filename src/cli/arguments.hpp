@@ -1,5 +1,6 @@
 #pragma once
 // Command-line parsing shared by the antservo commands.
+#include <atomic>
 #include <functional>
 #include <map>
 #include <optional>
@@ -65,6 +66,18 @@ void make_directories(const std::string& dir);
 
 /// --integrator, when given; a bad name is a UsageError.
 std::optional<simulation::Integrator> integrator_option(const Arguments& args);
+
+/// A stop flag raised by SIGINT and SIGTERM while the guard lives (the default
+/// handlers are restored after): long runs stop after the row in progress and still
+/// write what they computed. A second signal ends the process at once.
+class InterruptGuard {
+ public:
+  InterruptGuard();
+  ~InterruptGuard();
+  InterruptGuard(const InterruptGuard&) = delete;
+  InterruptGuard& operator=(const InterruptGuard&) = delete;
+  const std::atomic<bool>* flag() const;
+};
 
 /// The value of a plot option (--plot, --bode): empty when absent; a name not ending
 /// in .svg or .png is a UsageError, raised before any work is done.

@@ -104,7 +104,12 @@ int run_simulate(int argc, char** argv) {
     std::fprintf(stderr, "\r[%s%s] %5.1f%%  t = %.2f s  %.1f s", std::string(filled, '#').c_str(),
                  std::string(w - filled, ' ').c_str(), 100.0 * f, f * sc.simulation.duration, wall);
   };
-  const simulation::SimulationResult res = simulation::simulate(machine, sc.simulation, on_sample, on_progress);
+  const simulation::SimulationResult res = [&] {
+    const InterruptGuard interrupt;  // Ctrl-C stops after the row in progress; everything so far is written
+    simulation::SimulationOptions so = sc.simulation;
+    so.stop_request = interrupt.flag();
+    return simulation::simulate(machine, so, on_sample, on_progress);
+  }();
   if (progress_shown) std::fprintf(stderr, "\n");
   csv.flush();
 

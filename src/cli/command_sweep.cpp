@@ -100,6 +100,7 @@ int run_sweep(int argc, char** argv) {
               range.from, range.to, log ? " (log)" : "");
   std::printf("%14s %9s %14s %9s %12s %12s %12s\n", range.key.size() > 14 ? "value" : range.key.c_str(), "completed",
               "first open, s", "openings", "peak enc mdeg", "peak ac mdeg", "peak psi");
+  const InterruptGuard interrupt;  // Ctrl-C stops the run in progress and the sweep; the rows so far are kept
   int rc = kExitOk;
   const bool progress = isatty(fileno(stderr)) != 0;  // a progress line for a person watching, not for a log
   for (std::size_t k = 0; k < scenarios.size(); ++k) {
@@ -107,9 +108,11 @@ int run_sweep(int argc, char** argv) {
     const multibody::MachineParameters params = simulation::machine_parameters(sc);
     const multibody::AxisMachine machine(params, sc.inputs());
     simulation::RunSummarizer summarizer(sc, params);
+    simulation::SimulationOptions so = sc.simulation;
+    so.stop_request = interrupt.flag();
     if (progress) std::fprintf(stderr, "\rrun %zu/%zu  %s = %g ", k + 1, scenarios.size(), range.key.c_str(), values[k]);
     const simulation::SimulationResult res =
-        simulation::simulate(machine, sc.simulation, [&](const multibody::MachineSample& s) { summarizer.add(s); });
+        simulation::simulate(machine, so, [&](const multibody::MachineSample& s) { summarizer.add(s); });
     const simulation::RunSummary r = summarizer.finish(res);
     if (!r.completed) {
       rc = kExitFailure;
@@ -126,6 +129,11 @@ int run_sweep(int argc, char** argv) {
     std::printf("%14.6g %9s %14s %9d %12.4g %12.4g %12.0f\n", values[k], r.completed ? "yes" : "NO", first, r.backlash_openings,
                 r.peak_encoder_error_mdeg, r.peak_autocollimator_error_mdeg, r.peak_pressure_psi);
     std::fflush(stdout);
+    if (interrupt.flag()->load()) {
+      std::fprintf(stderr, "antservo sweep: interrupted after %zu of %zu runs\n", k + 1, scenarios.size());
+      rc = kExitFailure;
+      break;
+    }
   }
   if (progress) std::fprintf(stderr, "\n");
   csv.close();

@@ -89,6 +89,14 @@ class MachineOde : public OdeSystem {
   std::string problem_;
 };
 
+bool stop_requested(const SimulationOptions& o) { return o.stop_request && o.stop_request->load(); }
+
+std::string describe_state(const multibody::MachineSample& s);
+
+std::string interrupted(const multibody::MachineSample& s) {
+  return "interrupted at " + describe_state(s) + " (a stop was requested; the rows up to here are kept)";
+}
+
 std::string describe_state(const multibody::MachineSample& s) {
   std::ostringstream os;
   os << "t = " << s.time << " s, tachometer " << s.tachometer << " rad/s, P_A " << s.P_A << " Pa, P_B " << s.P_B
@@ -154,6 +162,11 @@ SimulationResult simulate(const multibody::AxisMachine& machine, const Simulatio
       }
       on_sample(machine.sample(t, y.data()));
       if (on_progress) on_progress(t / o.duration);
+      if (stop_requested(o) && k < n_out) {
+        res.end_time = t;
+        res.stop_reason = interrupted(machine.sample(t, y.data()));
+        goto done;
+      }
     }
     res.completed = true;
     res.end_time = t;
@@ -200,8 +213,12 @@ SimulationResult simulate(const multibody::AxisMachine& machine, const Simulatio
         count_events(now);
         on_sample(now);
         if (on_progress) on_progress(ts.getTime() / o.duration);
+        if (stop_requested(o) && k < n_out) {
+          res.stop_reason = interrupted(now);
+          break;
+        }
       }
-      res.completed = true;
+      res.completed = res.stop_reason.empty();
     } catch (const std::exception& e) {
       res.stop_reason = std::string("Simbody integrator failed at ") + describe_state(machine.sample(integ->getState())) + ": " + e.what();
     }

@@ -5,6 +5,7 @@
 // straddles one; or a Simbody integrator (Runge-Kutta-Merson, CPodes) as a
 // cross-check (no event location). Samples are handed out as they are computed,
 // so an interrupted or failed run keeps what it computed.
+#include <atomic>
 #include <functional>
 #include <string>
 #include <vector>
@@ -42,6 +43,9 @@ struct SimulationOptions {
   long jacobian_interval = 1000;
   DerivativePath derivative = DerivativePath::Direct;  ///< CVODE only; Simbody's integrators always realize
   DenseSolver dense_solver = DenseSolver::Eigen;       ///< CVODE's Newton LU (cvode_integrator.hpp)
+  /// When set and true, the run stops after the output row in progress (e.g. set by
+  /// a SIGINT handler): not completed, stop_reason "interrupted at t = ...".
+  const std::atomic<bool>* stop_request = nullptr;
 };
 
 struct SimulationStatistics {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 
@@ -243,6 +244,31 @@ TEST(AxisMachine, AFailedRunKeepsItsSamplesAndSaysWhereAndWhy) {
   EXPECT_NEAR(r.result.end_time, 0.5, 0.011);
   ASSERT_GE(r.samples.size(), 50u);  // what it computed before the failure
   EXPECT_NEAR(r.samples.back().time, 0.5, 0.011);
+}
+
+TEST(AxisMachine, AStopRequestEndsTheRunAfterTheRowInProgressOnEveryIntegrator) {
+  const auto params = report_machine("dsn70m-azimuth");
+  multibody::MachineInputs in;
+  in.rate_command = [](double t) { return t < 0.1 ? 0.0 : 2.0; };
+  const multibody::AxisMachine machine(params, in);
+  for (auto integ : {simulation::Integrator::Cvode, simulation::Integrator::SimbodyRKM}) {
+    std::atomic<bool> stop{false};
+    simulation::SimulationOptions so;
+    so.duration = 5.0;
+    so.output_interval = 0.01;
+    so.integrator = integ;
+    so.stop_request = &stop;
+    std::vector<multibody::MachineSample> samples;
+    const auto res = simulation::simulate(machine, so, [&](const multibody::MachineSample& s) {
+      samples.push_back(s);
+      if (samples.size() == 51) stop = true;  // asked while the row at 0.5 s is handed out
+    });
+    EXPECT_FALSE(res.completed) << simulation::to_string(integ);
+    EXPECT_EQ(samples.size(), 51u) << simulation::to_string(integ);
+    EXPECT_NEAR(res.end_time, 0.5, 1e-9) << simulation::to_string(integ);
+    EXPECT_NE(res.stop_reason.find("interrupted at t = 0.5"), std::string::npos) << res.stop_reason;
+    EXPECT_EQ(res.final_y.size(), static_cast<std::size_t>(machine.state_size()));
+  }
 }
 
 TEST(AxisMachine, ValveBandwidthOptionApproachesTheIdealValve) {

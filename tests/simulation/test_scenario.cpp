@@ -14,8 +14,9 @@ namespace {
 std::string dir() { return std::string(ANTSERVO_SOURCE_DIR) + "/config/scenarios/"; }
 
 std::string write(const std::string& text) {
-  // next to the shipped scenarios' models: relative model paths resolve the same way
-  const std::string path = std::string(ANTSERVO_BINARY_DIR) + "/bad-scenario.yaml";
+  // One file per test (ctest runs the tests as parallel processes), named after it.
+  const std::string path = std::string(ANTSERVO_BINARY_DIR) + "/scenario-" +
+                           ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".yaml";
   std::ofstream(path) << text;
   return path;
 }
