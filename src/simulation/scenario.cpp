@@ -329,6 +329,14 @@ Scenario load_scenario(const std::string& path, const std::vector<input::Overrid
     }
     if (!(dd.P_S > dd.P_R)) doc.fail("drive.supply_pressure", d, "supply pressure must exceed return pressure");
   }
+  // The countertorque motors are fed from the supply through a pressure regulator.
+  if (s.machine.countertorque_pressure > s.drive.P_S) {
+    YAML::Node n = root["machine"]["countertorque_pressure"];
+    std::ostringstream msg;
+    msg << "countertorque pressure " << s.machine.countertorque_pressure / psi << " psi exceeds the supply pressure "
+        << s.drive.P_S / psi << " psi (the countertorque motors are fed from the supply through a regulator)";
+    doc.fail("machine.countertorque_pressure", n, msg.str());
+  }
   YAML::Node cn = doc.required(root, "", "command");
   doc.require_map(cn, "command");
   {

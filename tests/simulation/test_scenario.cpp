@@ -142,6 +142,8 @@ TEST(Scenario, RejectionsNameFileLineKey) {
       {kGood + "wind: {kind: sine, amplitude: 1, frequency: 0}\n", "wind.frequency", "positive", 10},
       {kGood + "integrator: euler\n", "integrator", "unknown integrator", 10},
       {kGood + "derivative: fast\n", "derivative", "unknown derivative path", 10},
+      {replace(kGood, "  clearance_motor_rad: 0.02\n", "  clearance_motor_rad: 0.02\n  countertorque_pressure: 3000\n"),
+       "machine.countertorque_pressure", "exceeds the supply pressure 2300 psi", 8},
       {kGood + "modes: 9\n", "mode_frequencies", "more modes than the file lists", 0},
       {kGood + "command2: {}\n", "command2", "unknown key", 10},
       {replace(kGood, "  backlash: true\n", "  backlash: true\n  control_motor_mesh: {inertia_fraction: 1.5, stiffness: 500, clearance_motor_rad: 0.05}\n"),
