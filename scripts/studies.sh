@@ -20,5 +20,5 @@ slow=config/scenarios/linearize-70m-elevation-slow-slew.yaml
 "$exe" assumptions "$slow" | tee "$out/assumptions.txt"
 "$exe" assumptions "$slow" --format json > "$out/assumptions.json"
 "$exe" sweep config/scenarios/wind-ramp-70m-azimuth-ct1000psi.yaml \
-  --vary machine.countertorque_pressure=500:3000:11 --out "$out/countertorque-sweep"
+  --vary machine.countertorque_pressure=250:2250:9 --out "$out/countertorque-sweep"
 echo "studies: written to $out/"
