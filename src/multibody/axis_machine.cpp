@@ -10,6 +10,7 @@ namespace antservo::multibody {
 
 namespace {
 constexpr int kReducers = 4;
+constexpr int kMaxMobilities = 64;  // room for the mobility forces on the stack (the machine has at most 1 + modes + 2 + 8)
 constexpr std::array<int, 4> kCountertorqueSign = {+1, +1, -1, -1};
 /// The machine's state as the force code reads it: time and the system's Y = (q, u, z),
 /// whether it comes from a SimTK::State or straight from an integrator's vector.
@@ -314,7 +315,7 @@ class AxisForce : public SimTK::Force::Custom::Implementation {
   explicit AxisForce(const AxisMachine::Impl* m) : m_(m) {}
   void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>&, SimTK::Vector_<SimTK::Vec3>&,
                  SimTK::Vector& mobility) const override {
-    std::vector<double> f(static_cast<std::size_t>(m_->n_u), 0.0);
+    std::array<double, kMaxMobilities> f{};
     m_->mobility_forces(view(s), f.data());
     for (int i = 0; i < m_->n_u; ++i) mobility[i] += f[static_cast<std::size_t>(i)];
   }
@@ -433,6 +434,9 @@ AxisMachine::AxisMachine(const MachineParameters& params, MachineInputs inputs)
   m.index_states();
   if (m.z_start + kZCount != m.n_y || m.n_q != m.n_u)
     throw std::logic_error("AxisMachine: unexpected state layout (pins and one control subsystem expected)");
+  if (m.n_u > kMaxMobilities)
+    throw std::invalid_argument("AxisMachine: " + std::to_string(m.n_u) + " bodies, more than the " +
+                                std::to_string(kMaxMobilities) + " it has room for");
   // M and M^-1 from Simbody, once (see Impl::M): constant for pins about one axis.
   SimTK::State s0 = m.system.getDefaultState();
   m.system.realize(s0, SimTK::Stage::Position);
@@ -542,7 +546,7 @@ void AxisMachine::derivative(double t, const double* y, double* ydot) const {
   const View s{t, y};
   // q' = u for every pin: each body's q takes the rate of its own u.
   for (std::size_t b = 1; b < m.q_index.size(); ++b) ydot[m.q_index[b]] = y[m.u_index[b]];
-  std::vector<double> f(static_cast<std::size_t>(m.n_u), 0.0);
+  std::array<double, kMaxMobilities> f{};
   m.mobility_forces(s, f.data());
   double* udot = ydot + m.n_q;
   for (int i = 0; i < m.n_u; ++i) {
