@@ -19,7 +19,7 @@ struct View {
   const double* y;
 };
 View view(const SimTK::State& s) { return {s.getTime(), &s.getY()[0]}; }
-enum Z { kPA = 0, kPB, kXM, kXM1, kCommandAngle, kHydraulicWork, kDissipated, kExternalWork, kThroughput, kValve, kZCount };
+enum Z { kPA = 0, kPB, kXM, kXM1, kCommandAngle, kHydraulicWork, kDissipated, kExternalWork, kThroughput, kValve, kLimitedRate, kZCount };
 }  // namespace
 
 struct AxisMachine::Impl {
@@ -130,7 +130,9 @@ struct AxisMachine::Impl {
     return p.options.position_sensor == MachineOptions::PositionSensor::Autocollimator ? autocollimator_angle(s)
                                                                                         : encoder_angle(s);
   }
-  double rate_command(const View& s) const {
+  /// The rate the command asks for before the acceleration limit: the rate command,
+  /// or the position loop's output with its feed-forward; clamped to the rate limit.
+  double desired_rate(const View& s) const {
     const double t = s.t;
     double r = 0.0;
     if (in.position_command) {
@@ -141,6 +143,13 @@ struct AxisMachine::Impl {
     }
     if (p.options.rate_limit > 0.0) r = std::clamp(r, -p.options.rate_limit, p.options.rate_limit);
     return r;
+  }
+  /// The rate command the loop acts on: the desired rate, or with an acceleration
+  /// limit the limiter's state r_l, r_l' = clamp(w_a (r_desired - r_l), -a, a).
+  double rate_command(const View& s) const { return p.options.accel_limit > 0.0 ? z(s)[kLimitedRate] : desired_rate(s); }
+  /// The limiter's unclamped slope w_a (r_desired - r_l), motor rad/s^2.
+  double limiter_demand(const View& s) const {
+    return p.options.accel_tracking_rate * (desired_rate(s) - z(s)[kLimitedRate]);
   }
   /// The rate loop's input r: the commanded rate times the feedback network's DC gain
   /// B(0) = feedback_zero/feedback_pole, so that a commanded rate is the steady rate
@@ -261,6 +270,8 @@ struct AxisMachine::Impl {
     zd[kXM] = -ax.K_r * (rl.feedback_zero - rl.feedback_pole) * tach - rl.feedback_pole * zz[kXM];
     zd[kXM1] = (rl.forward_zero - rl.forward_pole) * (ax.K_r * (r - tach) + zz[kXM]) - rl.forward_pole * zz[kXM1];
     zd[kCommandAngle] = in.position_command ? 0.0 : commanded;
+    const double a = p.options.accel_limit;
+    zd[kLimitedRate] = a > 0.0 ? std::clamp(limiter_demand(s), -a, a) : 0.0;
     // Power bookkeeping.
     const double Th = hydraulics::motor_torque(V / kReducers, zz[kPA], zz[kPB]);
     const double wind_power = wind(s) * u(bull, s);
@@ -379,6 +390,8 @@ AxisMachine::AxisMachine(const MachineParameters& params, MachineInputs inputs)
   const auto& ax = m.p.axis;
   const auto& o = m.p.options;
   if (o.backlash && !(o.clearance > 0.0)) throw std::invalid_argument("backlash on needs a positive clearance");
+  if (o.accel_limit > 0.0 && !(o.accel_tracking_rate > 0.0))
+    throw std::invalid_argument("an acceleration limit needs a positive accel_tracking_rate");
   m.V = m.p.drive.displacement;
   m.line = m.p.drive.line;
   if (!o.leakage) m.line.leakage = 0.0;
@@ -472,6 +485,7 @@ SimTK::State AxisMachine::initial_state() const {
   SimTK::Vector& z = s.updZ(m.control_index);
   z[kPA] = m.P_mid;
   z[kPB] = m.P_mid;
+  z[kLimitedRate] = m.desired_rate(view(s));  // the limiter starts where the command does
   m.system.realizeModel(s);
   return s;
 }
@@ -519,7 +533,7 @@ MachineSample AxisMachine::sample(double t, const double* y) const {
 int AxisMachine::root_count() const {
   const Impl& m = *impl_;
   return (m.p.options.backlash ? kReducers : 0) + 1 + (m.line.relief_pressure > 0.0 ? 2 : 0) +
-         (m.has_rotors && m.control_mesh.clearance > 0.0 ? kReducers : 0);
+         (m.has_rotors && m.control_mesh.clearance > 0.0 ? kReducers : 0) + (m.p.options.accel_limit > 0.0 ? 1 : 0);
 }
 
 void AxisMachine::roots(const SimTK::State& state, double* g) const { roots(state.getTime(), &state.getY()[0], g); }
@@ -537,6 +551,7 @@ void AxisMachine::roots(double t, const double* y, double* g) const {
   }
   if (m.has_rotors && m.control_mesh.clearance > 0.0)
     for (int k = 0; k < kReducers; ++k) g[n++] = drivetrain::mesh_contact_margin(m.control_mesh, m.control_deflection(k, s));
+  if (m.p.options.accel_limit > 0.0) g[n++] = std::abs(m.limiter_demand(s)) - m.p.options.accel_limit;  // limiter clamps
 }
 
 int AxisMachine::state_size() const { return impl_->n_y; }
@@ -568,7 +583,7 @@ std::vector<double> AxisMachine::absolute_tolerances(double scale) const {
   for (int i = 0; i < nu; ++i) atol.push_back(1e-8 * scale);
   const double energy = 1e-9 * scale;
   const double zscale[kZCount] = {1.0 * scale, 1.0 * scale, 1e-6 * scale, 1e-6 * scale, 1e-9 * scale,
-                                  energy, energy, energy, energy, 1e-9 * scale};
+                                  energy, energy, energy, energy, 1e-9 * scale, 1e-8 * scale};
   for (int i = 0; i < nz; ++i) atol.push_back(zscale[std::min(i, kZCount - 1)]);
   return atol;
 }

@@ -69,6 +69,12 @@ struct MachineOptions {
   enum class PositionSensor { Encoder, Autocollimator };
   PositionSensor position_sensor = PositionSensor::Encoder;
   double rate_limit = 0.0;          ///< |rate command| limit, motor rad/s (0: none)
+  /// |d(rate command)/dt| limit, motor rad/s^2 (0: none). The loop then acts on a
+  /// limited command r_l with r_l' = clamp(w_a (r - r_l), -a, a): it follows the
+  /// command at the rate w_a and never faster than a (a located event where the
+  /// clamp engages or lets go).
+  double accel_limit = 0.0;
+  double accel_tracking_rate = 50.0;  ///< w_a, 1/s: well above a position loop of about 1/s
 };
 
 struct MachineParameters {
@@ -148,7 +154,8 @@ class AxisMachine {
   /// Root functions for event location, in this order: mesh contact margins (4, when
   /// backlash is on), the valve saturation margin |i| - limit, the relief margins
   /// P_A - P_relief, P_B - P_relief (when a relief valve is set), and the
-  /// control-motor mesh margins (4, when those meshes have a clearance).
+  /// control-motor mesh margins (4, when those meshes have a clearance), and the
+  /// acceleration limiter's clamp margin (1, when an acceleration limit is set).
   int root_count() const;
   void roots(const SimTK::State& s, double* g) const;
   void roots(double t, const double* y, double* g) const;

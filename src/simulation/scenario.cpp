@@ -237,6 +237,7 @@ Scenario load_scenario(const std::string& path, const std::vector<input::Overrid
     doc.require_map(m, "machine");
     doc.reject_unknown_keys(m, "machine", {"orifice", "backlash", "clearance_motor_rad", "leakage", "contact_damping_ratio",
                                            "countertorque_pressure", "countertorque_displacement", "position_gain", "position_sensor", "rate_limit",
+                                           "accel_limit", "accel_tracking_rate",
                                            "valve_bandwidth_hz", "torque_bias", "control_motor_mesh",
                                            "housing_acceleration"});
     auto& o = s.machine;
@@ -268,6 +269,12 @@ Scenario load_scenario(const std::string& path, const std::vector<input::Overrid
     nonneg("countertorque_displacement", o.countertorque_displacement, 1.0);
     nonneg("position_gain", o.position_gain, 1.0);
     nonneg("rate_limit", o.rate_limit, deg * N);
+    nonneg("accel_limit", o.accel_limit, deg * N);
+    if (YAML::Node n = m["accel_tracking_rate"]; n.IsDefined()) {
+      o.accel_tracking_rate = doc.number(n, "machine.accel_tracking_rate");
+      if (!(o.accel_tracking_rate > 0.0))
+        doc.fail("machine.accel_tracking_rate", n, "expected a positive rate in 1/s, got " + n.Scalar());
+    }
     nonneg("valve_bandwidth_hz", o.valve_bandwidth_hz, 1.0);
     if (YAML::Node cm = m["control_motor_mesh"]; cm.IsDefined()) {
       // {inertia_fraction, stiffness (N-m/rad at the motor shaft), clearance_motor_rad}

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <tuple>
 
 #include "analysis/frequency_response.hpp"
 #include "analysis/poles_zeros.hpp"
@@ -271,6 +272,53 @@ TEST(AxisMachine, AStopRequestEndsTheRunAfterTheRowInProgressOnEveryIntegrator) 
   }
 }
 
+TEST(AxisMachine, AccelerationLimitRampsTheRateCommandAtExactlyTheLimit) {
+  // A position step of 1 deg asks for the rate limit at once; with an acceleration
+  // limit the loop's rate command rises at exactly that limit (the limiter's clamped
+  // branch, r_l' = a), and nowhere faster.
+  const double deg = M_PI / 180.0;
+  auto run_with = [&](double accel_deg_s2) {
+    multibody::MachineOptions o;
+    o.position_gain = 1.0;
+    const double N = model::load_model("dsn70m-azimuth").gear_ratio;
+    o.rate_limit = 0.1 * deg * N;          // 0.1 deg/s at the axis
+    o.accel_limit = accel_deg_s2 * deg * N;
+    const auto params = report_machine("dsn70m-azimuth", o);
+    multibody::MachineInputs in;
+    in.position_command = [N, deg](double t) { return t < 0.5 ? 0.0 : 1.0 * deg * N; };
+    in.position_rate = [](double) { return 0.0; };
+    const multibody::AxisMachine machine(params, in);
+    simulation::SimulationOptions so;
+    so.duration = 8.0;
+    so.output_interval = 0.01;
+    std::vector<multibody::MachineSample> samples;
+    const auto res = simulation::simulate(machine, so, [&](const multibody::MachineSample& s) { samples.push_back(s); });
+    EXPECT_TRUE(res.completed) << res.stop_reason;
+    return std::make_tuple(samples, res, o.accel_limit, o.rate_limit);
+  };
+  const auto [limited, res, a, r_max] = run_with(0.02);
+  double fastest = 0.0;
+  int on_the_ramp = 0;
+  for (std::size_t i = 1; i < limited.size(); ++i) {
+    const double slope = (limited[i].rate_command - limited[i - 1].rate_command) / (limited[i].time - limited[i - 1].time);
+    fastest = std::max(fastest, std::abs(slope));
+    if (limited[i - 1].time > 0.6 && limited[i].rate_command < 0.95 * r_max && limited[i].time < 5.0) {
+      EXPECT_NEAR(slope, a, 1e-6 * a) << "t = " << limited[i].time;  // clamped: r_l' = a exactly
+      ++on_the_ramp;
+    }
+  }
+  EXPECT_GT(on_the_ramp, 300);                  // 0.1 deg/s at 0.02 deg/s^2: a 5 s ramp
+  // A difference of two samples 0.01 s apart, each good to rtol |r| (rtol 1e-7):
+  // the slope can read high by 2 rtol r_max / 0.01 s where the clamp lets go.
+  EXPECT_LE(fastest, a + 2.0 * 1e-7 * r_max / 0.01);
+  EXPECT_GT(res.stats.root_stops, 0);           // the clamp engaging and letting go are located
+  const auto unlimited = std::get<0>(run_with(0.0));
+  double jump = 0.0;
+  for (std::size_t i = 1; i < unlimited.size(); ++i)
+    jump = std::max(jump, std::abs(unlimited[i].rate_command - unlimited[i - 1].rate_command) / 0.01);
+  EXPECT_GT(jump, 50.0 * a);                    // without it the command steps
+}
+
 TEST(AxisMachine, ValveBandwidthOptionApproachesTheIdealValve) {
   auto run_with = [](double hz) {
     multibody::MachineOptions o;
@@ -350,7 +398,7 @@ TEST(AxisMachine, LinearizationReproducesTheAnalyticPolesAndNamesTheExtraModes) 
     for (std::size_t i = 0; i < analytic.size(); ++i)
       EXPECT_LT(id.relative_error[i], 1e-6) << name << " analytic pole " << analytic[i] << " machine " << id.matched_machine[i];
     // The extra modes: zero eigenvalues of the bookkeeping states (command angle, four
-    // energy accumulators, the unused valve state), the reducers moving against one
+    // energy accumulators, the unused valve and acceleration-limiter states), the reducers moving against one
     // another (three pairs at +-j sqrt(K_G/J_m), no net flow, no bullgear torque), and
     // the mean line pressure at -k_e/C_l.
     const double w_diff = std::sqrt(params.axis.K_G / params.axis.J_m);
@@ -363,7 +411,7 @@ TEST(AxisMachine, LinearizationReproducesTheAnalyticPolesAndNamesTheExtraModes) 
       else if (std::abs(e - mean_rate) < 1e-6 * std::abs(mean_rate)) ++mean;
       else ADD_FAILURE() << name << ": unidentified machine mode " << e;
     }
-    EXPECT_EQ(zeros, 6) << name;
+    EXPECT_EQ(zeros, 7) << name;
     EXPECT_EQ(diff, 6) << name;
     EXPECT_EQ(mean, 1) << name;
     // Frequency responses from the rate command (B by a command offset, C by the

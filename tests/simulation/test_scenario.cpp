@@ -142,6 +142,8 @@ TEST(Scenario, RejectionsNameFileLineKey) {
       {kGood + "wind: {kind: sine, amplitude: 1, frequency: 0}\n", "wind.frequency", "positive", 10},
       {kGood + "integrator: euler\n", "integrator", "unknown integrator", 10},
       {kGood + "derivative: fast\n", "derivative", "unknown derivative path", 10},
+      {replace(kGood, "  backlash: true\n", "  backlash: true\n  accel_limit: 0.1\n  accel_tracking_rate: 0\n"),
+       "machine.accel_tracking_rate", "positive rate", 8},
       {replace(kGood, "  clearance_motor_rad: 0.02\n", "  clearance_motor_rad: 0.02\n  countertorque_pressure: 3000\n"),
        "machine.countertorque_pressure", "exceeds the supply pressure 2300 psi", 8},
       {kGood + "modes: 9\n", "mode_frequencies", "more modes than the file lists", 0},
