@@ -14,15 +14,16 @@ namespace antservo::cli {
 namespace {
 const char* const kHelp =
     "usage: antservo assumptions SCENARIO.yaml [--set KEY=VALUE]... [--format table|json]\n\n"
-    "Runs a rate-command scenario to its end (the operating point, e.g. a steady slow\n"
+    "Runs a scenario to its end (the operating point, e.g. a steady slow\n"
     "slew) as given and once more with each of the report's simplifications switched:\n"
     "the orifice (linearized or sqrt), leakage, the housing-motion term, a 50 Hz valve,\n"
     "structural damping 0.003, mesh contact damping, backlash under countertorque\n"
     "preload. Each run's machine is linearized there and set against the analytic\n"
-    "closed rate loop of the scenario as given: the largest relative shift of a pole\n"
-    "(and which), and the largest difference of the frequency responses from the rate\n"
-    "command to the tachometer, encoder and autocollimator rates (0.1 to 300 rad/s,\n"
-    "400 points) relative to the analytic peak.\n";
+    "closed rate loop of the scenario as given (closed by its position loop for a\n"
+    "position command): the largest relative shift of a pole (and which), and the\n"
+    "largest difference of the frequency responses from the command to the\n"
+    "tachometer, encoder and autocollimator rates (0.1 to 300 rad/s, 400 points, and\n"
+    "the resonances) relative to the analytic peak.\n";
 }  // namespace
 
 int run_assumptions(int argc, char** argv) {
@@ -35,11 +36,6 @@ int run_assumptions(int argc, char** argv) {
   const std::string format = args.get("--format", "table");
   if (format != "table" && format != "json") throw UsageError("--format expects table or json, got '" + format + "'");
   const simulation::Scenario sc = simulation::load_scenario(args.positional[0], set_overrides(args));
-  if (sc.position_command) {
-    std::cerr << "antservo assumptions: " << sc.file
-              << ": the study needs a rate command (the analytic model has no position loop); this scenario commands a position\n";
-    return kExitInput;
-  }
   const auto results = simulation::assumption_study(sc, analysis::log_space(0.1, 300.0, 400));
   int rc = kExitOk;
   if (format == "json") {

@@ -3,7 +3,6 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
-#include <optional>
 #include <sstream>
 
 #include "analysis/frequency_response.hpp"
@@ -25,13 +24,15 @@ const char* const kHelp =
     "Runs the scenario to its end (the operating point: e.g. a steady slow slew with\n"
     "every mesh preloaded), takes the Jacobian of the whole machine (q, u, z) there by\n"
     "central differences, and pairs its eigenvalues with the poles of the analytic\n"
-    "closed-rate-loop F of the same axis. The machine's other modes are classified:\n"
+    "closed-rate-loop F of the same axis (for a position-command scenario, that loop\n"
+    "closed by the machine's position loop on its encoder or autocollimator angle,\n"
+    "one state more). The machine's other modes are classified:\n"
     "bookkeeping zeros, reducers moving against one another (+-j sqrt(K_G/J_m)), the\n"
     "mean line pressure, or 'other' (a mode the lumped model does not have, e.g. from\n"
     "an open mesh or the sqrt orifice away from the report's assumptions).\n"
-    "For a rate-command scenario the machine's frequency responses from the rate\n"
-    "command to the tachometer, encoder and autocollimator rates, C (jwI - A)^-1 B, are\n"
-    "compared with the analytic closed loop's (0.1 to 300 rad/s, 400 points).\n"
+    "The machine's frequency responses from the command (rate or position) to the\n"
+    "tachometer, encoder and autocollimator rates, C (jwI - A)^-1 B, are compared with\n"
+    "the analytic loop's (0.1 to 300 rad/s, 400 points, and its resonances).\n"
     "--format octave writes A, B, C for the control toolboxes; --plot also draws the\n"
     "analytic poles and the machine's eigenvalues on a pole-zero map, --bode the two\n"
     "sets of frequency responses on a Bode plot (gnuplot).\n";
@@ -67,19 +68,22 @@ int run_linearize(int argc, char** argv) {
     return kExitFailure;
   }
   const auto lin = simulation::linearize_machine(machine, res.end_time, res.final_y);
-  const auto analytic = analysis::poles(linear::build_closed_loop(params.axis).F);
+  // The analytic reference: the closed rate loop, or for a position-command scenario
+  // that loop closed by the machine's position loop (simulation::analytic_reference).
+  const linear::StateSpace reference = simulation::analytic_reference(params, lin.position_input);
+  const char* reference_name = lin.position_input ? "closed position loop" : "closed-loop F";
+  const auto analytic = analysis::poles(reference.F);
   const auto id = simulation::identify_modes(lin.eigenvalues, analytic);
   const double w_diff = std::sqrt(params.axis.K_G / params.axis.J_m);
   const auto ld = hydraulics::linearize(params.drive, params.calibration_rate);
   const double mean_rate = -2.0 * ld.valve_slope / (params.drive.line.volume / params.drive.line.bulk_modulus);
   double worst = 0.0;
   for (double e : id.relative_error) worst = std::max(worst, e);
-  std::optional<simulation::FrequencyResponseComparison> fr;
-  if (!lin.position_input)
-    fr = simulation::compare_frequency_response(lin, params.axis, analysis::log_space(0.1, 300.0, 400));
-  else if (!bode.empty())
-    std::cerr << "antservo linearize: --bode needs a rate-command scenario (the analytic model has no position loop)\n";
-  if (fr && !bode.empty()) {
+  const simulation::FrequencyResponseComparison fr0 =
+      simulation::compare_frequency_response(lin, reference, analysis::log_space(0.1, 300.0, 400));
+  const simulation::FrequencyResponseComparison* fr = &fr0;
+  const std::string input_name = lin.position_input ? "position command" : "rate command";
+  if (!bode.empty()) {
     std::vector<report::BodeSeries> series;
     for (int k = 0; k < 3; ++k)
       for (int which = 0; which < 2; ++which) {
@@ -98,7 +102,7 @@ int run_linearize(int argc, char** argv) {
         series.push_back(std::move(b));
       }
     if (write_plot("linearize", "Bode plot", bode, [&] {
-          report::write_bode_plot(bode, sc.name + ": rate command to rates, machine linearized and analytic", series);
+          report::write_bode_plot(bode, sc.name + ": " + input_name + " to rates, machine linearized and analytic", series);
         }) != kExitOk)
       return kExitFailure;
   }
@@ -107,7 +111,7 @@ int run_linearize(int argc, char** argv) {
     title << sc.name << ": machine linearized at t = " << res.end_time << " s";
     if (write_plot("linearize", "pole map", plot, [&] {
           report::write_pole_zero_map(plot, title.str(),
-                                      {{"analytic closed-loop poles (" + sc.model.name + ")", analytic, false},
+                                      {{std::string("analytic ") + reference_name + " poles (" + sc.model.name + ")", analytic, false},
                                        {"machine eigenvalues", lin.eigenvalues, true}});
         }) != kExitOk)
       return kExitFailure;
@@ -135,11 +139,10 @@ int run_linearize(int argc, char** argv) {
     report::JsonWriter w(std::cout);
     w.begin_object().field("scenario", sc.name).field("time_s", res.end_time).field("states", static_cast<int>(lin.A.rows()));
     w.field("worst_relative_error", worst);
-    if (fr) {
-      w.key("frequency_response_worst_relative_difference").begin_object();
-      for (int k = 0; k < 3; ++k) w.field(linear::to_string(static_cast<linear::Output>(k)), fr->worst_relative_difference[static_cast<std::size_t>(k)]);
-      w.end_object();
-    }
+    w.field("input", input_name).field("reference", std::string("analytic ") + reference_name);
+    w.key("frequency_response_worst_relative_difference").begin_object();
+    for (int k = 0; k < 3; ++k) w.field(linear::to_string(static_cast<linear::Output>(k)), fr->worst_relative_difference[static_cast<std::size_t>(k)]);
+    w.end_object();
     w.key("matched").begin_array();
     for (std::size_t i = 0; i < analytic.size(); ++i) {
       w.begin_object().key("analytic").begin_array().value(analytic[i].real()).value(analytic[i].imag()).end_array();
@@ -154,18 +157,18 @@ int run_linearize(int argc, char** argv) {
     w.end_array().end_object();
     return kExitOk;
   }
-  std::printf("%s: machine linearized at t = %.3f s, %ld states; analytic closed-loop F of %s, %d modes: %zu poles\n",
-              sc.name.c_str(), res.end_time, static_cast<long>(lin.A.rows()), sc.model.name.c_str(), params.axis.modes,
-              analytic.size());
+  std::printf("%s: machine linearized at t = %.3f s, %ld states; analytic %s of %s, %d modes: %zu poles\n",
+              sc.name.c_str(), res.end_time, static_cast<long>(lin.A.rows()), reference_name, sc.model.name.c_str(),
+              params.axis.modes, analytic.size());
   std::printf("%-28s %-28s %s\n", "   analytic pole (re, im)", "   machine eigenvalue", "rel. error");
   for (std::size_t i = 0; i < analytic.size(); ++i)
     std::printf("%13.5E %13.5E  %13.5E %13.5E  %9.2e\n", analytic[i].real(), analytic[i].imag(), id.matched_machine[i].real(),
                 id.matched_machine[i].imag(), id.relative_error[i]);
   std::printf("worst relative error %.2e\n", worst);
-  if (fr)
-    std::printf("frequency response from the rate command, 0.1 to 300 rad/s, worst difference relative to the analytic peak:\n"
-                "  tachometer %.2e, encoder %.2e, autocollimator %.2e\n",
-                fr->worst_relative_difference[0], fr->worst_relative_difference[1], fr->worst_relative_difference[2]);
+  std::printf("frequency response from the %s, 0.1 to 300 rad/s, worst difference relative to the analytic peak:\n"
+              "  tachometer %.2e, encoder %.2e, autocollimator %.2e\n",
+              input_name.c_str(), fr->worst_relative_difference[0], fr->worst_relative_difference[1],
+              fr->worst_relative_difference[2]);
   std::printf("extra machine modes:\n");
   for (const auto& e : id.extra) std::printf("%13.5E %13.5E  %s\n", e.real(), e.imag(), classify(e, w_diff, mean_rate));
   return kExitOk;

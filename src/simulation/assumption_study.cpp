@@ -58,11 +58,10 @@ std::vector<Case> cases(const Scenario& base) {
 }  // namespace
 
 std::vector<AssumptionResult> assumption_study(const Scenario& scenario, const std::vector<double>& omega) {
-  if (scenario.position_command)
-    throw std::invalid_argument("the assumption study needs a rate-command scenario (the analytic model has no position loop)");
-  // The reference: the analytic closed loop of the scenario as given.
-  const linear::LumpedAxis reference = machine_parameters(scenario).axis;
-  const auto analytic = analysis::poles(linear::build_closed_loop(reference).F);
+  // The reference: the analytic loop of the scenario as given (closed by its position
+  // loop for a position command).
+  const linear::StateSpace reference = analytic_reference(machine_parameters(scenario), scenario.position_command);
+  const auto analytic = analysis::poles(reference.F);
   std::vector<AssumptionResult> out;
   for (const Case& c : cases(scenario)) {
     AssumptionResult r;

@@ -2,9 +2,9 @@
 // What each of the report's simplifications is worth at an operating point: the
 // scenario is run to its end as given (normally with the report's assumptions on),
 // and again with one assumption switched at a time; each run's machine is
-// linearized there (linearize_machine) and its poles and rate-command frequency
-// responses are set against the analytic closed rate loop of Hill (1987) for the
-// same axis. A function of (scenario, frequency grid); the runs are independent.
+// linearized there (linearize_machine) and its poles and frequency responses from
+// the command are set against the analytic closed rate loop of Hill (1987) for the
+// same axis (closed by the position loop for a position command). A function of (scenario, frequency grid); the runs are independent.
 #include <array>
 #include <complex>
 #include <string>
@@ -35,7 +35,8 @@ struct AssumptionResult {
 /// damping (0 <-> 0.003, the report's best estimate, or back to 0), mesh contact
 /// damping (0 <-> 0.02, or back to 0), and backlash (off <-> on with a 0.02 rad
 /// clearance; preloaded by the scenario's countertorque, or by 1000 psi on
-/// 1.7e-6 m^3/rad when it has none). Needs a rate-command scenario.
+/// 1.7e-6 m^3/rad when it has none). A position-command scenario is set against the
+/// analytic loop closed by its position loop (analytic_reference).
 std::vector<AssumptionResult> assumption_study(const Scenario& scenario, const std::vector<double>& omega);
 
 }  // namespace antservo::simulation

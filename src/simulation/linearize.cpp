@@ -82,12 +82,44 @@ MachineLinearization linearize_machine(const multibody::AxisMachine& machine, do
   return L;
 }
 
+linear::StateSpace analytic_reference(const multibody::MachineParameters& p, bool position_input) {
+  linear::StateSpace ss = linear::build_closed_loop(p.axis);
+  const double B0 = p.axis.rate_loop.feedback_zero / p.axis.rate_loop.feedback_pole;
+  ss.G *= B0;
+  if (!position_input) return ss;
+  const double Kp = p.options.position_gain;
+  const bool ac = p.options.position_sensor == multibody::MachineOptions::PositionSensor::Autocollimator;
+  const Eigen::Index n = ss.states();
+  linear::StateSpace pl = ss;
+  pl.F = Eigen::MatrixXd::Zero(n + 1, n + 1);
+  pl.F.topLeftCorner(n, n) = ss.F;
+  pl.F.topRightCorner(n, 1) = -ss.G * Kp;
+  pl.F.bottomLeftCorner(1, n) = ss.h(ac ? linear::Output::Autocollimator : linear::Output::Encoder);
+  pl.G = Eigen::VectorXd::Zero(n + 1);
+  pl.G.head(n) = ss.G * Kp;
+  for (auto& h : pl.H) {
+    Eigen::RowVectorXd r = Eigen::RowVectorXd::Zero(n + 1);
+    r.head(n) = h;
+    h = r;
+  }
+  pl.state_names.push_back(ac ? "autocollimator angle" : "encoder angle");
+  pl.input_name = "position command";
+  return pl;
+}
+
 FrequencyResponseComparison compare_frequency_response(const MachineLinearization& lin, const linear::LumpedAxis& axis,
                                                        const std::vector<double>& omega) {
   if (lin.position_input)
-    throw std::invalid_argument("compare_frequency_response: the linearization is for a position command, the analytic model for a rate command");
+    throw std::invalid_argument("compare_frequency_response: the linearization is for a position command; compare it with "
+                                "analytic_reference(parameters, true)");
+  multibody::MachineParameters p;
+  p.axis = axis;
+  return compare_frequency_response(lin, analytic_reference(p, false), omega);
+}
+
+FrequencyResponseComparison compare_frequency_response(const MachineLinearization& lin, const linear::StateSpace& ss,
+                                                       const std::vector<double>& omega) {
   FrequencyResponseComparison c;
-  const linear::StateSpace ss = linear::build_closed_loop(axis);
   // The grid, plus the analytic resonances inside it: a lightly damped peak falls
   // between grid points, and the peaks are where the differences are.
   c.omega = omega;
@@ -100,8 +132,7 @@ FrequencyResponseComparison compare_frequency_response(const MachineLinearizatio
   const analysis::FrequencyResponse machine(lin.A, lin.B, lin.C);
   Eigen::MatrixXd H(3, ss.states());
   for (int k = 0; k < 3; ++k) H.row(k) = ss.h(static_cast<linear::Output>(k));
-  const double B0 = axis.rate_loop.feedback_zero / axis.rate_loop.feedback_pole;
-  const analysis::FrequencyResponse analytic(ss.F, ss.G * B0, H);
+  const analysis::FrequencyResponse analytic(ss.F, ss.G, H);
   const std::vector<double>& w = c.omega;
   std::vector<std::complex<double>> ym(w.size() * 3), ya(w.size() * 3);
   machine.evaluate_many(w.data(), w.size(), ym.data());

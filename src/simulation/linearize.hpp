@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "linear/lumped_axis.hpp"
+#include "linear/state_space.hpp"
 #include "multibody/axis_machine.hpp"
 
 namespace antservo::simulation {
@@ -48,7 +49,18 @@ struct FrequencyResponseComparison {
   /// max over omega of |machine - analytic| / max over omega of |analytic|, by output
   std::array<double, 3> worst_relative_difference{};
 };
-/// Requires a rate-command linearization (position_input false).
+/// The analytic model a linearization is set against, input scaled like the
+/// machine's: for a rate input, the closed rate loop of Hill (1987) with G B(0)
+/// (input: the commanded rate, motor rad/s); for a position input, that loop closed
+/// by the machine's position loop K_p on its sensor angle theta (encoder or
+/// autocollimator), one state more:
+///   [x; theta]' = [[F, -G B(0) K_p], [h_sensor, 0]] [x; theta] + [G B(0) K_p; 0] theta_c,
+/// outputs the three rates (H, 0) (input: the position command, motor rad).
+linear::StateSpace analytic_reference(const multibody::MachineParameters& p, bool position_input);
+/// Against `reference` (analytic_reference of the same machine and input).
+FrequencyResponseComparison compare_frequency_response(const MachineLinearization& lin, const linear::StateSpace& reference,
+                                                       const std::vector<double>& omega);
+/// Rate input against the analytic closed rate loop of `axis` (position_input false).
 FrequencyResponseComparison compare_frequency_response(const MachineLinearization& lin, const linear::LumpedAxis& axis,
                                                        const std::vector<double>& omega);
 

@@ -305,9 +305,6 @@ TEST(Cli, AssumptionsStudyJsonAndErrors) {
     EXPECT_TRUE(c["completed"].as<bool>());
     EXPECT_TRUE(c["response_difference"]["encoder"].IsScalar());
   }
-  const CliRun pos = run("assumptions " + scen + "slew-70m-elevation-saturating.yaml");
-  EXPECT_EQ(pos.code, 3);
-  EXPECT_TRUE(contains(pos.out, "needs a rate command")) << pos.out;
   EXPECT_EQ(run("assumptions " + scen + "linearize-70m-elevation-slow-slew.yaml --format xml").code, 2);
   EXPECT_EQ(run("assumptions").code, 2);
 }

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <map>
 #include <string>
 
@@ -58,8 +59,22 @@ TEST(AssumptionStudy, EachSwitchMovesThePolesByWhatItsPhysicsSays) {
   EXPECT_NEAR(std::abs(cd.most_shifted_to.imag()), std::abs(cd.most_shifted_pole.imag()), 0.05 * std::abs(cd.most_shifted_pole.imag()));
 }
 
-TEST(AssumptionStudy, APositionScenarioIsRefused) {
-  simulation::Scenario sc =
-      simulation::load_scenario(std::string(ANTSERVO_SOURCE_DIR) + "/config/scenarios/slew-70m-elevation-saturating.yaml");
-  EXPECT_THROW(simulation::assumption_study(sc, {1.0}), std::invalid_argument);
+TEST(AssumptionStudy, APositionScenarioIsSetAgainstTheClosedPositionLoop) {
+  // A slow slew through the position loop (report's assumptions): as given, the
+  // machine is the analytic rate loop closed by K_p on the encoder.
+  const std::string path = std::string(ANTSERVO_BINARY_DIR) + "/assumption-position.yaml";
+  std::ofstream(path) << "name: position-slow-slew\nmodel: dsn70m-elevation\n"
+                         "units: {angle: deg, rate: deg/s, torque: N-m, pressure: psi, time: s}\n"
+                         "machine: {orifice: linearized, contact_damping_ratio: 0.0, position_gain: 1.0}\n"
+                         "command: {kind: slew, time: 0.0, distance: 1.0, max_rate: 0.004, max_accel: 0.002}\n"
+                         "duration: 20\noutput_interval: 0.1\n";
+  const simulation::Scenario sc = simulation::load_scenario(path);
+  ASSERT_TRUE(sc.position_command);
+  const auto results = simulation::assumption_study(sc, analysis::log_space(0.1, 300.0, 200));
+  ASSERT_FALSE(results.empty());
+  EXPECT_EQ(results.front().assumption, "as given");
+  EXPECT_LT(results.front().largest_pole_shift, 1e-6);
+  EXPECT_LT(std::max({results.front().response_difference[0], results.front().response_difference[1],
+                      results.front().response_difference[2]}),
+            2e-5);
 }

@@ -434,6 +434,40 @@ TEST(AxisMachine, LinearizationReproducesTheAnalyticPolesAndNamesTheExtraModes) 
   }
 }
 
+TEST(AxisMachine, PositionLoopLinearizationIsTheRateLoopClosedOnItsSensor) {
+  // A slow position slew (0.004 deg/s cruise): the machine linearized against the
+  // analytic closed rate loop closed by K_p on the encoder or the autocollimator.
+  for (auto sensor : {multibody::MachineOptions::PositionSensor::Encoder, multibody::MachineOptions::PositionSensor::Autocollimator}) {
+    multibody::MachineOptions o;
+    o.position_gain = 1.0;
+    o.position_sensor = sensor;
+    const auto params = report_machine("dsn70m-elevation", o);
+    const double N = params.gear_ratio, deg = M_PI / 180.0, w = 0.004 * deg * N;  // motor rad/s
+    multibody::MachineInputs in;
+    in.position_command = [w](double t) { return w * t; };
+    in.position_rate = [w](double) { return w; };
+    const multibody::AxisMachine machine(params, in);
+    simulation::SimulationOptions so;
+    so.duration = 20.0;
+    so.output_interval = 0.1;
+    const auto res = simulation::simulate(machine, so, [](const multibody::MachineSample&) {});
+    ASSERT_TRUE(res.completed) << res.stop_reason;
+    const auto lin = simulation::linearize_machine(machine, res.end_time, res.final_y);
+    ASSERT_TRUE(lin.position_input);
+    const linear::StateSpace ref = simulation::analytic_reference(params, true);
+    EXPECT_EQ(ref.states(), linear::build_closed_loop(params.axis).states() + 1);
+    const auto analytic = analysis::poles(ref.F);
+    const auto id = simulation::identify_modes(lin.eigenvalues, analytic);
+    for (std::size_t i = 0; i < analytic.size(); ++i) EXPECT_LT(id.relative_error[i], 1e-6) << analytic[i];
+    const auto fr = simulation::compare_frequency_response(lin, ref, analysis::log_space(0.1, 300.0, 300));
+    const double bound = resonance_bound(id, analytic);
+    for (int k = 0; k < 3; ++k) EXPECT_LT(fr.worst_relative_difference[static_cast<std::size_t>(k)], bound) << k;
+    // at low frequency the loop follows the position command: the encoder rate is s times it
+    const auto dc = simulation::compare_frequency_response(lin, ref, {1e-3});
+    EXPECT_NEAR(std::abs(dc.machine[1][0]) / 1e-3, 1.0, 1e-2);
+  }
+}
+
 TEST(AxisMachine, FrequencyResponseComparisonSeesAnAssumptionSwitchedOff) {
   // Leakage off (D from the valve alone) changes the drive's damping: the machine's
   // responses must then differ from the report's analytic ones by far more than the
