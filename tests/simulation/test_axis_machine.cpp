@@ -373,17 +373,21 @@ double resonance_bound(const simulation::ModeIdentification& id, const std::vect
   return 2.0 * b + 1e-9;
 }
 
-/// The machine linearized after 20 s of a steady slow slew (0.5 motor rad/s).
-simulation::MachineLinearization linearized_in_slow_slew(const multibody::MachineParameters& params) {
-  multibody::MachineInputs in;
-  in.rate_command = [](double) { return 0.5; };
-  const multibody::AxisMachine machine(params, in);
+/// The machine linearized after 20 s of the given inputs.
+simulation::MachineLinearization linearized_after(const multibody::MachineParameters& params, multibody::MachineInputs in) {
+  const multibody::AxisMachine machine(params, std::move(in));
   simulation::SimulationOptions so;
   so.duration = 20.0;
   so.output_interval = 0.1;
   const auto res = simulation::simulate(machine, so, [](const multibody::MachineSample&) {});
   EXPECT_TRUE(res.completed) << res.stop_reason;
   return simulation::linearize_machine(machine, res.end_time, res.final_y);
+}
+/// ... of a steady slow slew (0.5 motor rad/s).
+simulation::MachineLinearization linearized_in_slow_slew(const multibody::MachineParameters& params) {
+  multibody::MachineInputs in;
+  in.rate_command = [](double) { return 0.5; };
+  return linearized_after(params, in);
 }
 }  // namespace
 
@@ -446,13 +450,7 @@ TEST(AxisMachine, PositionLoopLinearizationIsTheRateLoopClosedOnItsSensor) {
     multibody::MachineInputs in;
     in.position_command = [w](double t) { return w * t; };
     in.position_rate = [w](double) { return w; };
-    const multibody::AxisMachine machine(params, in);
-    simulation::SimulationOptions so;
-    so.duration = 20.0;
-    so.output_interval = 0.1;
-    const auto res = simulation::simulate(machine, so, [](const multibody::MachineSample&) {});
-    ASSERT_TRUE(res.completed) << res.stop_reason;
-    const auto lin = simulation::linearize_machine(machine, res.end_time, res.final_y);
+    const auto lin = linearized_after(params, in);
     ASSERT_TRUE(lin.position_input);
     const linear::StateSpace ref = simulation::analytic_reference(params, true);
     EXPECT_EQ(ref.states(), linear::build_closed_loop(params.axis).states() + 1);
