@@ -83,25 +83,9 @@ int run_freqresp(int argc, char** argv) {
   std::vector<report::BodeSeries> series(outputs.size());
   std::vector<std::complex<double>> response(omega.size() * outputs.size());
   fr.evaluate_many(omega.data(), omega.size(), response.data());
-  for (std::size_t k = 0; k < outputs.size(); ++k) {
-    series[k].name = linear::to_string(outputs[k]);
-    series[k].omega = omega;
-    series[k].magnitude_db.reserve(omega.size());
-    series[k].phase_deg.reserve(omega.size());
-  }
-  for (std::size_t i = 0; i < omega.size(); ++i) {
-    const std::complex<double>* y = &response[i * outputs.size()];
-    for (std::size_t k = 0; k < outputs.size(); ++k) {
-      const double mag = std::abs(y[k]);
-      series[k].magnitude_db.push_back(mag > 0.0 ? 20.0 * std::log10(mag) : -400.0);
-      double ph = std::arg(y[k]) * units::kRadToDeg;
-      if (!series[k].phase_deg.empty()) {  // unwrap
-        const double prev = series[k].phase_deg.back();
-        ph += 360.0 * std::round((prev - ph) / 360.0);
-      }
-      series[k].phase_deg.push_back(ph);
-    }
-  }
+  for (std::size_t k = 0; k < outputs.size(); ++k) series[k].name = linear::to_string(outputs[k]);
+  for (std::size_t i = 0; i < omega.size(); ++i)
+    for (std::size_t k = 0; k < outputs.size(); ++k) series[k].append(omega[i], response[i * outputs.size() + k]);
 
   if (format == "csv") {
     std::cout << "omega_rad_s";

@@ -12,6 +12,7 @@
 #include "linear/rate_loop_model.hpp"
 #include "report/gnuplot.hpp"
 #include "report/json_writer.hpp"
+#include "report/octave_export.hpp"
 #include "simulation/linearize.hpp"
 #include "simulation/scenario.hpp"
 
@@ -79,9 +80,8 @@ int run_linearize(int argc, char** argv) {
   const double mean_rate = -2.0 * ld.valve_slope / (params.drive.line.volume / params.drive.line.bulk_modulus);
   double worst = 0.0;
   for (double e : id.relative_error) worst = std::max(worst, e);
-  const simulation::FrequencyResponseComparison fr0 =
+  const simulation::FrequencyResponseComparison fr =
       simulation::compare_frequency_response(lin, reference, analysis::log_space(0.1, 300.0, 400));
-  const simulation::FrequencyResponseComparison* fr = &fr0;
   const std::string input_name = lin.position_input ? "position command" : "rate command";
   if (!bode.empty()) {
     std::vector<report::BodeSeries> series;
@@ -89,16 +89,10 @@ int run_linearize(int argc, char** argv) {
       for (int which = 0; which < 2; ++which) {
         report::BodeSeries b;
         b.name = std::string(which ? "analytic " : "machine ") + linear::to_string(static_cast<linear::Output>(k));
-        b.omega = fr->omega;
         b.color = k + 1;
         b.dashed = which == 1;
-        const auto& h = which ? fr->analytic[static_cast<std::size_t>(k)] : fr->machine[static_cast<std::size_t>(k)];
-        for (const auto& v : h) {
-          b.magnitude_db.push_back(20.0 * std::log10(std::max(std::abs(v), 1e-300)));
-          double ph = std::arg(v) * 180.0 / M_PI;
-          if (!b.phase_deg.empty()) ph += 360.0 * std::round((b.phase_deg.back() - ph) / 360.0);
-          b.phase_deg.push_back(ph);
-        }
+        const auto& h = which ? fr.analytic[static_cast<std::size_t>(k)] : fr.machine[static_cast<std::size_t>(k)];
+        for (std::size_t i = 0; i < h.size(); ++i) b.append(fr.omega[i], h[i]);
         series.push_back(std::move(b));
       }
     if (write_plot("linearize", "Bode plot", bode, [&] {
@@ -119,20 +113,13 @@ int run_linearize(int argc, char** argv) {
 
   if (format == "octave") {
     std::cout << "% antservo linearize " << sc.name << ": A = df/dy of the machine state (q, u, z) at t = " << res.end_time
-              << " s\nA = [";
-    for (Eigen::Index i = 0; i < lin.A.rows(); ++i) {
-      if (i) std::cout << ";\n     ";
-      for (Eigen::Index j = 0; j < lin.A.cols(); ++j) std::cout << (j ? " " : "") << report::JsonWriter::number(lin.A(i, j));
-    }
-    std::cout << "];\n% B = df/dv, v an offset on the " << (lin.position_input ? "position command (motor rad)" : "rate command (motor rad/s)")
-              << "\nB = [";
-    for (Eigen::Index i = 0; i < lin.B.size(); ++i) std::cout << (i ? "; " : "") << report::JsonWriter::number(lin.B(i));
-    std::cout << "];\n% C: tachometer, encoder rate, autocollimator rate (motor rad/s)\nC = [";
-    for (Eigen::Index i = 0; i < lin.C.rows(); ++i) {
-      if (i) std::cout << ";\n     ";
-      for (Eigen::Index j = 0; j < lin.C.cols(); ++j) std::cout << (j ? " " : "") << report::JsonWriter::number(lin.C(i, j));
-    }
-    std::cout << "];\n";
+              << " s\n";
+    report::write_octave_matrix(std::cout, "A", lin.A);
+    std::cout << "% B = df/dv, v an offset on the " << (lin.position_input ? "position command (motor rad)" : "rate command (motor rad/s)")
+              << "\n";
+    report::write_octave_matrix(std::cout, "B", lin.B);
+    std::cout << "% C: tachometer, encoder rate, autocollimator rate (motor rad/s)\n";
+    report::write_octave_matrix(std::cout, "C", lin.C);
     return kExitOk;
   }
   if (format == "json") {
@@ -141,7 +128,7 @@ int run_linearize(int argc, char** argv) {
     w.field("worst_relative_error", worst);
     w.field("input", input_name).field("reference", std::string("analytic ") + reference_name);
     w.key("frequency_response_worst_relative_difference").begin_object();
-    for (int k = 0; k < 3; ++k) w.field(linear::to_string(static_cast<linear::Output>(k)), fr->worst_relative_difference[static_cast<std::size_t>(k)]);
+    for (int k = 0; k < 3; ++k) w.field(linear::to_string(static_cast<linear::Output>(k)), fr.worst_relative_difference[static_cast<std::size_t>(k)]);
     w.end_object();
     w.key("matched").begin_array();
     for (std::size_t i = 0; i < analytic.size(); ++i) {
@@ -167,8 +154,8 @@ int run_linearize(int argc, char** argv) {
   std::printf("worst relative error %.2e\n", worst);
   std::printf("frequency response from the %s, 0.1 to 300 rad/s, worst difference relative to the analytic peak:\n"
               "  tachometer %.2e, encoder %.2e, autocollimator %.2e\n",
-              input_name.c_str(), fr->worst_relative_difference[0], fr->worst_relative_difference[1],
-              fr->worst_relative_difference[2]);
+              input_name.c_str(), fr.worst_relative_difference[0], fr.worst_relative_difference[1],
+              fr.worst_relative_difference[2]);
   std::printf("extra machine modes:\n");
   for (const auto& e : id.extra) std::printf("%13.5E %13.5E  %s\n", e.real(), e.imag(), classify(e, w_diff, mean_rate));
   return kExitOk;

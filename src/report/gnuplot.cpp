@@ -1,5 +1,6 @@
 #include "report/gnuplot.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
@@ -20,6 +21,15 @@ std::string quote(const std::string& s) {
 namespace {
 const std::vector<std::string> kColors = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
 }  // namespace
+
+void BodeSeries::append(double w, std::complex<double> y) {
+  omega.push_back(w);
+  const double mag = std::abs(y);
+  magnitude_db.push_back(mag > 0.0 ? 20.0 * std::log10(mag) : -400.0);
+  double ph = std::arg(y) * (180.0 / M_PI);
+  if (!phase_deg.empty()) ph += 360.0 * std::round((phase_deg.back() - ph) / 360.0);
+  phase_deg.push_back(ph);
+}
 
 std::string terminal_for(const std::string& path, int width, int height) {
   std::ostringstream os;

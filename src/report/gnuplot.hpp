@@ -16,6 +16,9 @@ struct BodeSeries {
   std::vector<double> phase_deg;  ///< unwrapped
   bool dashed = false;            ///< drawn dashed (e.g. a reference over a computed curve)
   int color = 0;                  ///< 1-based colour index; 0: the series' own
+  /// Adds the response y at omega: 20 log10 |y| (-400 dB for 0) and the phase in
+  /// degrees, unwrapped against the previous point.
+  void append(double omega, std::complex<double> y);
 };
 
 class PlotError : public std::runtime_error {

@@ -10,7 +10,16 @@ namespace antservo::report {
 namespace {
 std::string num(double v) { return JsonWriter::number(v); }
 
-void matrix(std::ostream& os, const std::string& name, const Eigen::MatrixXd& M) {
+void roots(std::ostream& os, const std::string& name, const analysis::Roots& r) {
+  os << name << " = [";
+  for (std::size_t i = 0; i < r.size(); ++i)
+    os << (i ? "; " : "") << num(r[i].real()) << (r[i].imag() < 0 ? " - " : " + ") << num(std::abs(r[i].imag())) << "i";
+  os << "];\n";
+}
+void matrix(std::ostream& os, const std::string& name, const Eigen::MatrixXd& M) { write_octave_matrix(os, name, M); }
+}  // namespace
+
+void write_octave_matrix(std::ostream& os, const std::string& name, const Eigen::MatrixXd& M) {
   os << name << " = [";
   for (Eigen::Index i = 0; i < M.rows(); ++i) {
     if (i) os << ";\n    ";
@@ -18,14 +27,6 @@ void matrix(std::ostream& os, const std::string& name, const Eigen::MatrixXd& M)
   }
   os << "];\n";
 }
-
-void roots(std::ostream& os, const std::string& name, const analysis::Roots& r) {
-  os << name << " = [";
-  for (std::size_t i = 0; i < r.size(); ++i)
-    os << (i ? "; " : "") << num(r[i].real()) << (r[i].imag() < 0 ? " - " : " + ") << num(std::abs(r[i].imag())) << "i";
-  os << "];\n";
-}
-}  // namespace
 
 void write_linear_octave(std::ostream& os, const analysis::LinearAnalysis& a) {
   const auto& ax = a.axis;
