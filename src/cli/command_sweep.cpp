@@ -10,6 +10,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "analysis/frequency_response.hpp"
 #include "cli/arguments.hpp"
 #include "cli/commands.hpp"
 #include "report/gnuplot.hpp"
@@ -73,9 +74,10 @@ int run_sweep(int argc, char** argv) {
   const std::string plot = plot_option(args, "--plot");
   const std::vector<input::Override> base = set_overrides(args);
   std::vector<double> values;
-  for (int k = 0; k < range.count; ++k) {
-    const double f = static_cast<double>(k) / (range.count - 1);
-    values.push_back(log ? range.from * std::pow(range.to / range.from, f) : range.from + f * (range.to - range.from));
+  if (log) {
+    values = analysis::log_space(range.from, range.to, range.count);
+  } else {
+    for (int k = 0; k < range.count; ++k) values.push_back(range.from + k * (range.to - range.from) / (range.count - 1));
   }
   // Load every variant first: a bad key or value fails before any run.
   std::vector<simulation::Scenario> scenarios;
