@@ -6,6 +6,10 @@ add_library(antservo_linear STATIC
   model/axis_model.cpp
   model/model_loader.cpp
   model/yaml_util.cpp
+  model/validation.cpp
+  io/text.cpp
+  io/input_file.cpp
+  io/output_file.cpp
   ${CMAKE_BINARY_DIR}/generated/embedded_files.cpp
   linear/lumped_axis.cpp
   linear/rate_loop_model.cpp
@@ -31,6 +35,7 @@ add_library(antservo_physics STATIC
   drivetrain/gear_mesh.cpp
 )
 target_include_directories(antservo_physics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(antservo_physics PUBLIC antservo_linear)
 
 # SUNDIALS CVODE, isolated: the static SUNDIALS archives go into this shared
 # library with all their symbols hidden, so the old SUNDIALS copy exported by

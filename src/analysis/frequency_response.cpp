@@ -30,7 +30,7 @@ Eigen::VectorXd balance(Eigen::MatrixXd& F) {
           c += std::abs(F(j, i));
           r += std::abs(F(i, j));
         }
-      if (c == 0.0 || r == 0.0) continue;
+      if (c == 0.0 || r == 0.0 || !std::isfinite(c) || !std::isfinite(r)) continue;  // (inf would never balance)
       double f = 1.0;
       const double s = c + r;
       while (c < r / 2.0) { c *= 2.0; r /= 2.0; f *= 2.0; }
@@ -52,6 +52,8 @@ FrequencyResponse::FrequencyResponse(const Eigen::MatrixXd& F, const Eigen::Vect
     : n_(F.rows()), m_(outputs.rows()) {
   if (F.cols() != n_ || g.size() != n_ || outputs.cols() != n_)
     throw std::invalid_argument("FrequencyResponse: F, g and output rows disagree in size");
+  if (!F.allFinite() || !g.allFinite() || !outputs.allFinite())
+    throw std::invalid_argument("FrequencyResponse: the state matrices have a non-finite entry (a model value out of range?)");
   using MatrixXld = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
   using VectorXld = Eigen::Matrix<long double, Eigen::Dynamic, 1>;
   Eigen::MatrixXd Fb = F;

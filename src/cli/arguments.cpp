@@ -7,6 +7,8 @@
 #include <cstdlib>
 #include <iostream>
 
+#include "io/output_file.hpp"
+#include "io/text.hpp"
 #include "model/model_loader.hpp"
 #include "report/gnuplot.hpp"
 #include "simulation/simulate.hpp"
@@ -38,22 +40,35 @@ std::vector<std::string> Arguments::all(const std::string& opt) const {
   return v;
 }
 
-int Arguments::get_int(const std::string& opt, int fallback) const {
+int Arguments::get_int(const std::string& opt, int fallback, int min, int max) const {
   if (!has(opt)) return fallback;
-  const std::string s = get(opt, "");
-  char* end = nullptr;
-  const long v = std::strtol(s.c_str(), &end, 10);
-  if (s.empty() || *end != '\0') throw UsageError(opt + " expects an integer, got '" + s + "'");
-  return static_cast<int>(v);
+  try {
+    return static_cast<int>(io::parse_integer(get(opt, ""), min, max, opt));
+  } catch (const io::ParseError& e) {
+    throw UsageError(e.what());
+  }
 }
 
 double Arguments::get_double(const std::string& opt, double fallback) const {
   if (!has(opt)) return fallback;
-  const std::string s = get(opt, "");
-  char* end = nullptr;
-  const double v = std::strtod(s.c_str(), &end);
-  if (s.empty() || *end != '\0' || !std::isfinite(v)) throw UsageError(opt + " expects a number, got '" + s + "'");
-  return v;
+  try {
+    return io::parse_finite(get(opt, ""), opt);
+  } catch (const io::ParseError& e) {
+    throw UsageError(e.what());
+  }
+}
+
+std::string Arguments::single(const std::string& opt, const std::string& fallback) const {
+  if (options.count(opt) > 1) throw UsageError(opt + " given " + std::to_string(options.count(opt)) + " times; it takes one value");
+  return get(opt, fallback);
+}
+
+std::string output_path_option(const Arguments& args, const std::string& flag, const std::string& fallback) {
+  const std::string path = args.single(flag, fallback);
+  if (path.empty()) throw UsageError(flag + " expects a path, got nothing");
+  if (const std::string problem = io::text_problem(path); !problem.empty())
+    throw UsageError(flag + ": the path has " + problem);
+  return path;
 }
 
 Arguments parse(int argc, char** argv, int first, const std::set<std::string>& valued,
@@ -109,8 +124,7 @@ ModelSelection select_model(const Arguments& args) {
   if (args.positional.size() > 1) throw UsageError("unexpected argument '" + args.positional[1] + "'");
   const std::vector<input::Override> overrides = set_overrides(args);
   ModelSelection sel;
-  sel.options.modes = args.get_int("--modes", -1);
-  if (args.has("--modes") && sel.options.modes < 1) throw UsageError("--modes expects a mode count of at least 1");
+  sel.options.modes = args.get_int("--modes", -1, 1, model::kMaxModes);
   if (args.has("--damping")) {
     const double z = args.get_double("--damping", 0.0);
     if (z < 0.0 || z >= 1.0) throw UsageError("--damping expects a damping ratio in [0, 1), got " + args.get("--damping", ""));
@@ -145,13 +159,7 @@ InterruptGuard::~InterruptGuard() {
 }
 const std::atomic<bool>* InterruptGuard::flag() const { return &g_interrupted; }
 
-void make_directories(const std::string& dir) {
-  std::string cur;
-  for (std::size_t i = 0; i <= dir.size(); ++i) {
-    if ((i == dir.size() || dir[i] == '/') && !cur.empty()) mkdir(cur.c_str(), 0755);
-    if (i < dir.size()) cur += dir[i];
-  }
-}
+void make_directories(const std::string& dir) { io::make_directories(dir); }
 
 std::optional<simulation::Integrator> integrator_option(const Arguments& args) {
   if (!args.has("--integrator")) return std::nullopt;
@@ -163,8 +171,8 @@ std::optional<simulation::Integrator> integrator_option(const Arguments& args) {
 }
 
 std::string plot_option(const Arguments& args, const std::string& flag) {
-  const std::string path = args.get(flag, "");
-  if (path.empty()) return path;
+  if (!args.has(flag)) return "";
+  const std::string path = output_path_option(args, flag, "");
   try {
     report::terminal_for(path, 1, 1);
   } catch (const report::PlotError& e) {

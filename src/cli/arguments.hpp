@@ -41,8 +41,11 @@ struct Arguments {
   bool has(const std::string& opt) const { return options.count(opt) > 0; }
   std::string get(const std::string& opt, const std::string& fallback) const;
   std::vector<std::string> all(const std::string& opt) const;
-  int get_int(const std::string& opt, int fallback) const;
-  double get_double(const std::string& opt, double fallback) const;
+  /// The option as an integer in [min, max] (never wrapped); a UsageError otherwise.
+  int get_int(const std::string& opt, int fallback, int min, int max) const;
+  double get_double(const std::string& opt, double fallback) const;  ///< finite, or a UsageError
+  /// The option's value when given at most once; twice is a UsageError (not the last silently).
+  std::string single(const std::string& opt, const std::string& fallback) const;
 };
 
 /// Parses argv[first..]: "--opt value" or "--opt=value" for `valued`, bare `flags`,
@@ -61,8 +64,13 @@ struct ModelSelection {
 ModelSelection select_model(const Arguments& args);
 extern const char* const kModelOptionsHelp;
 
-/// Creates `dir` and its missing parents (an existing one is fine).
+/// Creates `dir` and its missing parents (an existing one is fine); io::WriteError
+/// when it cannot.
 void make_directories(const std::string& dir);
+
+/// An output path option (--out, --plot): given once, non-empty, without control
+/// characters (they would reach the plot script); `fallback` when absent.
+std::string output_path_option(const Arguments& args, const std::string& flag, const std::string& fallback);
 
 /// --integrator, when given; a bad name is a UsageError.
 std::optional<simulation::Integrator> integrator_option(const Arguments& args);

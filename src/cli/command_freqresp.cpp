@@ -5,6 +5,7 @@
 
 #include "analysis/frequency_response.hpp"
 #include "cli/arguments.hpp"
+#include "io/text.hpp"
 #include "cli/commands.hpp"
 #include "linear/rate_loop_model.hpp"
 #include "model/units.hpp"
@@ -28,23 +29,27 @@ const char* const kHelp =
     "%s"
     "  --loop L             open or closed (required)\n"
     "  --output Y           one output (default: all three)\n"
-    "  --omega F:T:N        from F to T rad/s, N points (default 0.1:1000:2000)\n"
+    "  --omega F:T:N        from F to T rad/s, N points (default 0.1:1000:2000;\n"
+    "                       N from 2 to 1e6)\n"
     "  --format F           csv (default) or json, written to standard output\n"
     "  --plot FILE          also write a Bode plot (gnuplot), .svg or .png\n";
 
+/// Most frequencies of one call: 1e6 points of 3 outputs hold 48 MB of responses.
+constexpr long kMaxFrequencies = 1000000;
 struct Range {
   double from, to;
   int count;
 };
 
 Range parse_range(const std::string& s) {
-  Range r{};
-  char extra = 0;
-  if (std::sscanf(s.c_str(), "%lf:%lf:%d%c", &r.from, &r.to, &r.count, &extra) != 3)
-    throw UsageError("--omega expects FROM:TO:COUNT, got '" + s + "'");
-  if (!(r.from > 0.0 && r.to > r.from && r.count >= 2 && r.count <= 10000000))
-    throw UsageError("--omega needs 0 < FROM < TO and 2 <= COUNT <= 1e7, got '" + s + "'");
-  return r;
+  io::Range r;
+  try {
+    r = io::parse_range(s, 2, kMaxFrequencies, "--omega");
+  } catch (const io::ParseError& e) {
+    throw UsageError(e.what());
+  }
+  if (!(r.from > 0.0 && r.to > r.from)) throw UsageError("--omega needs 0 < FROM < TO, got '" + s + "'");
+  return {r.from, r.to, static_cast<int>(r.count)};
 }
 }  // namespace
 

@@ -4,9 +4,11 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include "cli/arguments.hpp"
 #include "cli/commands.hpp"
+#include "io/output_file.hpp"
 #include "model/units.hpp"
 #include "report/gnuplot.hpp"
 #include "report/json_writer.hpp"
@@ -60,11 +62,11 @@ int run_simulate(int argc, char** argv) {
   }
   const multibody::MachineParameters params = simulation::machine_parameters(sc);
   const multibody::AxisMachine machine(params, sc.inputs());
-  const std::string dir = args.get("--out", "out/" + sc.name);
+  // The default folder is one safe path component under out/ (the loader checks the name).
+  const std::string dir = output_path_option(args, "--out", "out/" + sc.name);
   make_directories(dir);
   const std::string csv_path = dir + "/timeseries.csv";
-  std::ofstream csv(csv_path);
-  if (!csv) throw std::runtime_error("cannot write " + csv_path);
+  io::OutputFile csv(csv_path);
   csv << "time_s,rate_command_deg_s,tachometer_deg_s,encoder_rate_deg_s,autocollimator_rate_deg_s,position_command_deg,"
          "encoder_error_mdeg,autocollimator_error_mdeg,P_A_psi,P_B_psi,valve_current_mA,valve_saturated";
   for (int k = 1; k <= 4; ++k) csv << ",mesh" << k << "_deflection_mrad";
@@ -104,19 +106,32 @@ int run_simulate(int argc, char** argv) {
     std::fprintf(stderr, "\r[%s%s] %5.1f%%  t = %.2f s  %.1f s", std::string(filled, '#').c_str(),
                  std::string(w - filled, ' ').c_str(), 100.0 * f, f * sc.simulation.duration, wall);
   };
+  double last_time = 0.0;
   const simulation::SimulationResult res = [&] {
     const InterruptGuard interrupt;  // Ctrl-C stops after the row in progress; everything so far is written
     simulation::SimulationOptions so = sc.simulation;
     so.stop_request = interrupt.flag();
-    return simulation::simulate(machine, so, on_sample, on_progress);
+    try {
+      return simulation::simulate(
+          machine, so,
+          [&](const multibody::MachineSample& s) {
+            on_sample(s);
+            last_time = s.time;
+          },
+          on_progress);
+    } catch (const io::WriteError&) {
+      if (progress_shown) std::fprintf(stderr, "\n");
+      std::fprintf(stderr, "antservo simulate: the run stopped at t = %.6g s: its time series could not be written\n", last_time);
+      throw;
+    }
   }();
   if (progress_shown) std::fprintf(stderr, "\n");
-  csv.flush();
+  csv.close();  // checked: "completed" is said only when every row is on disk
 
   const simulation::RunSummary sum = summarizer.finish(res);
   const std::string json_path = dir + "/summary.json";
   {
-    std::ofstream js(json_path);
+    std::ostringstream js;
     report::JsonWriter w(js);
     w.begin_object().field("scenario", sc.name).field("file", sc.file).field("model", sc.model.name);
     w.field("integrator", simulation::to_string(sc.simulation.integrator))
@@ -150,6 +165,7 @@ int run_simulate(int argc, char** argv) {
     w.field("real_time_factor", res.stats.wall_seconds > 0 ? res.end_time / res.stats.wall_seconds : 0.0);
     w.end_object();
     w.end_object();
+    io::write_file(json_path, js.str());
   }
   int rc = res.completed ? kExitOk : kExitFailure;
   try {

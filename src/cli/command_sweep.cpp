@@ -12,6 +12,8 @@
 
 #include "analysis/frequency_response.hpp"
 #include "cli/arguments.hpp"
+#include "io/output_file.hpp"
+#include "io/text.hpp"
 #include "cli/commands.hpp"
 #include "report/gnuplot.hpp"
 #include "report/json_writer.hpp"
@@ -25,7 +27,7 @@ const char* const kHelp =
     "usage: antservo sweep SCENARIO.yaml --vary KEY=FROM:TO:COUNT [--log] [--set KEY=VALUE]...\n"
     "                      [--out DIR] [--plot FILE.svg|FILE.png]\n"
     "                      [--integrator cvode|simbody-rkm|simbody-cpodes]\n\n"
-    "Runs the scenario COUNT times with KEY (any scenario key, dotted as for --set, in the\n"
+    "Runs the scenario COUNT times (2 to 1000) with KEY (any scenario key, dotted as for --set, in the\n"
     "scenario's units: e.g. machine.countertorque_pressure in psi) set to COUNT values\n"
     "from FROM to TO, evenly spaced (--log: logarithmically), and writes to DIR (default\n"
     "out/<scenario name>-sweep):\n"
@@ -43,16 +45,23 @@ struct Range {
   int count = 0;
 };
 
+/// Most runs of one sweep (each a whole simulation).
+constexpr long kMaxSweepRuns = 1000;
+
 Range parse_vary(const std::string& text) {
   const auto eq = text.find('=');
-  if (eq == std::string::npos || eq == 0) throw UsageError("--vary expects KEY=FROM:TO:COUNT, got '" + text + "'");
+  if (eq == std::string::npos || eq == 0) throw UsageError("--vary expects KEY=FROM:TO:COUNT, got '" + io::printable(text) + "'");
   Range r;
   r.key = text.substr(0, eq);
-  const std::string v = text.substr(eq + 1);
-  char extra = 0;
-  if (std::sscanf(v.c_str(), "%lf:%lf:%d%c", &r.from, &r.to, &r.count, &extra) != 3 || r.count < 2 || !std::isfinite(r.from) ||
-      !std::isfinite(r.to))
-    throw UsageError("--vary expects KEY=FROM:TO:COUNT with finite FROM, TO and a COUNT of at least 2, got '" + text + "'");
+  if (const std::string problem = io::text_problem(r.key); !problem.empty()) throw UsageError("--vary: the key has " + problem);
+  try {
+    const io::Range v = io::parse_range(text.substr(eq + 1), 2, kMaxSweepRuns, "--vary");
+    r.from = v.from;
+    r.to = v.to;
+    r.count = static_cast<int>(v.count);
+  } catch (const io::ParseError& e) {
+    throw UsageError(e.what());
+  }
   return r;
 }
 
@@ -67,7 +76,7 @@ int run_sweep(int argc, char** argv) {
   }
   if (args.positional.size() != 1) throw UsageError("expected one SCENARIO.yaml");
   if (!args.has("--vary")) throw UsageError("--vary KEY=FROM:TO:COUNT is required");
-  const Range range = parse_vary(args.get("--vary", ""));
+  const Range range = parse_vary(args.single("--vary", ""));
   const bool log = args.flags.count("--log") > 0;
   if (log && !(range.from > 0.0 && range.to > 0.0)) throw UsageError("--log needs positive FROM and TO");
   const std::optional<simulation::Integrator> integrator = integrator_option(args);
@@ -87,14 +96,10 @@ int run_sweep(int argc, char** argv) {
     scenarios.push_back(simulation::load_scenario(args.positional[0], o));
     if (integrator) scenarios.back().simulation.integrator = *integrator;
   }
-  const std::string dir = args.get("--out", "out/" + scenarios.front().name + "-sweep");
+  const std::string dir = output_path_option(args, "--out", "out/" + scenarios.front().name + "-sweep");
   make_directories(dir);
   const std::string csv_path = dir + "/sweep.csv";
-  std::ofstream csv(csv_path);
-  if (!csv) {
-    std::cerr << "antservo sweep: cannot write " << csv_path << "\n";
-    return kExitFailure;
-  }
+  io::OutputFile csv(csv_path);
   csv << range.key << ",completed,first_backlash_opening_s,backlash_openings,saturation_entries,time_in_saturation_s,"
       << "peak_encoder_error_mdeg,rms_encoder_error_mdeg,peak_autocollimator_error_mdeg,rms_autocollimator_error_mdeg,"
       << "peak_pressure_psi,peak_load_pressure_psi,rate_settling_time_s,energy_residual_relative,wall_time_s\n";
@@ -125,7 +130,7 @@ int run_sweep(int argc, char** argv) {
         << r.peak_encoder_error_mdeg << ',' << r.rms_encoder_error_mdeg << ',' << r.peak_autocollimator_error_mdeg << ','
         << r.rms_autocollimator_error_mdeg << ',' << r.peak_pressure_psi << ',' << r.peak_load_pressure_psi << ','
         << optional_number(r.rate_settling_time_s) << ',' << r.energy_residual_relative << ',' << res.stats.wall_seconds << '\n';
-    csv.flush();
+    csv.flush();  // checked: a failed write ends the sweep with the path and the reason
     char first[32] = "-";
     if (r.first_backlash_opening_s) std::snprintf(first, sizeof first, "%.3f", *r.first_backlash_opening_s);
     std::printf("%14.6g %9s %14s %9d %12.4g %12.4g %12.0f\n", values[k], r.completed ? "yes" : "NO", first, r.backlash_openings,

@@ -5,6 +5,8 @@
 
 #include "cli/arguments.hpp"
 #include "cli/commands.hpp"
+#include "io/output_file.hpp"
+#include "io/text.hpp"
 #include "model/yaml_util.hpp"
 
 namespace {
@@ -43,16 +45,24 @@ int main(int argc, char** argv) {
     return kExitOk;
   }
   try {
-    if (cmd == "linear") return run_linear(argc, argv);
-    if (cmd == "freqresp") return run_freqresp(argc, argv);
-    if (cmd == "diagram") return run_diagram(argc, argv);
-    if (cmd == "validate") return run_validate(argc, argv);
-    if (cmd == "simulate") return run_simulate(argc, argv);
-    if (cmd == "linearize") return run_linearize(argc, argv);
-    if (cmd == "assumptions") return run_assumptions(argc, argv);
-    if (cmd == "sweep") return run_sweep(argc, argv);
-    std::cerr << "antservo: unknown command '" << cmd << "'\n\n" << kHelp;
-    return kExitUsage;
+    int rc = kExitUsage;
+    if (cmd == "linear") rc = run_linear(argc, argv);
+    else if (cmd == "freqresp") rc = run_freqresp(argc, argv);
+    else if (cmd == "diagram") rc = run_diagram(argc, argv);
+    else if (cmd == "validate") rc = run_validate(argc, argv);
+    else if (cmd == "simulate") rc = run_simulate(argc, argv);
+    else if (cmd == "linearize") rc = run_linearize(argc, argv);
+    else if (cmd == "assumptions") rc = run_assumptions(argc, argv);
+    else if (cmd == "sweep") rc = run_sweep(argc, argv);
+    else {
+      std::cerr << "antservo: unknown command '" << antservo::io::printable(cmd) << "'\n\n" << kHelp;
+      return kExitUsage;
+    }
+    antservo::io::check_stdout();  // stdout on a full disk or a closed pipe is a failure, not a success
+    return rc;
+  } catch (const antservo::io::WriteError& e) {
+    std::cerr << "antservo " << cmd << ": " << e.what() << "\n";
+    return kExitFailure;
   } catch (const UsageError& e) {
     std::cerr << "antservo " << cmd << ": " << e.what() << "\n(see antservo " << cmd << " --help)\n";
     return kExitUsage;

@@ -10,7 +10,32 @@ void require_positive(double v, const char* name) {
 }
 }  // namespace
 
+model::ValidationIssues DriveDesign::validate() const {
+  using model::check_range;
+  model::ValidationIssues out;
+  constexpr double kPressureMax = 1e8;
+  check_range(out, "supply_pressure", P_S, 0.0, kPressureMax, "supply pressure in Pa", true);
+  check_range(out, "return_pressure", P_R, 0.0, kPressureMax, "return pressure in Pa");
+  if (std::isfinite(P_S) && std::isfinite(P_R) && !(P_S > P_R))
+    out.push_back({"supply_pressure", model::value_text(P_S) + " Pa", "a supply pressure above the return pressure " + model::value_text(P_R) + " Pa"});
+  check_range(out, "bulk_modulus", bulk_modulus, 1e7, 1e11, "bulk modulus in Pa");
+  check_range(out, "displacement", displacement, 0.0, 1e-2, "motor displacement in m^3/rad", true);
+  check_range(out, "max_rate", max_motor_rate, 0.0, 1e5, "maximum motor rate in rad/s", true);
+  check_range(out, "rated_current", rated_current, 0.0, 100.0, "rated valve current in A", true);
+  check_range(out, "operating_rate", operating_motor_rate, 0.0, 1e5, "calibration motor rate in rad/s", true);
+  if (std::isfinite(operating_motor_rate) && std::isfinite(max_motor_rate) && operating_motor_rate > max_motor_rate)
+    out.push_back({"operating_rate", model::value_text(operating_motor_rate) + " rad/s",
+                   "a calibration rate at most the maximum rate " + model::value_text(max_motor_rate) + " rad/s"});
+  check_range(out, "dP_laminar_fraction", dP_laminar_fraction, 0.0, 0.5, "laminar fraction of the edge drop", true);
+  if (relief_pressure != 0.0) {
+    check_range(out, "relief_pressure", relief_pressure, P_R, kPressureMax, "relief pressure in Pa (0: none)", true);
+  }
+  check_range(out, "relief_conductance", relief_conductance, 0.0, 1.0, "relief conductance in m^3/s per Pa");
+  return out;
+}
+
 PhysicalDrive calibrate(double J_m, double omega_m, double D_over_C, const DriveDesign& d) {
+  model::throw_if_invalid(d.validate(), "DriveDesign");
   require_positive(J_m, "J_m");
   require_positive(omega_m, "omega_m");
   require_positive(d.displacement, "displacement");

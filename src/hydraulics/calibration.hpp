@@ -18,6 +18,7 @@
 #include <string>
 
 #include "hydraulics/fluid_power.hpp"
+#include "model/validation.hpp"
 
 namespace antservo::hydraulics {
 
@@ -44,6 +45,15 @@ struct DriveDesign {
   double dP_laminar_fraction = 0.01;  ///< laminar region as a fraction of the edge drop (P_S - P_R)/2
   double relief_pressure = 0.0;       ///< Pa; 0 disables the relief valve
   double relief_conductance = 0.0;    ///< m^3/s / Pa
+
+  /// Every broken rule, empty when usable; field names are the scenario's drive.*
+  /// keys, values SI. Ranges a real servo drive can have: supply up to 1e8 Pa
+  /// (14 500 psi; DSN drives run 2300 to 3000 psi), return in [0, P_S), bulk
+  /// modulus 1e7 to 1e11 Pa (oil with air and hoses is 1e8 to 1.8e9), displacement
+  /// up to 1e-2 m^3/rad, rates up to 1e5 motor rad/s with the operating rate at most
+  /// the maximum, rated current up to 100 A, laminar fraction (0, 0.5], relief 0
+  /// (none) or in (P_R, 1e8] Pa.
+  model::ValidationIssues validate() const;
 };
 
 struct PhysicalDrive {

@@ -3,21 +3,20 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "model/yaml_util.hpp"
+
 namespace antservo::linear {
 
 LumpedAxis lump(const model::AxisModel& m, const LumpedAxisOptions& options) {
-  const auto issues = m.validate();
-  if (!issues.empty())
-    throw std::invalid_argument("model " + m.name + ": " + issues.front().field + " = " + issues.front().value +
-                                ": expected " + issues.front().rule);
+  model::throw_if_invalid(m.validate(), "model " + m.name);
   const int listed = static_cast<int>(m.modes.size());
   const int n = options.modes < 0 ? listed : options.modes;
   if (n < 1 || n > listed)
-    throw std::invalid_argument("--modes " + std::to_string(n) + ": the model " + m.name + " lists " +
-                                std::to_string(listed) + " modes; ask for 1 to " + std::to_string(listed));
+    throw input::InputError("model " + m.name, 0, "modes", std::to_string(n) + " modes asked, but the model lists " +
+                            std::to_string(listed) + "; ask for 1 to " + std::to_string(listed));
   const double zeta = options.damping.value_or(m.structural_damping);
   if (!(std::isfinite(zeta) && zeta >= 0.0 && zeta < 1.0))
-    throw std::invalid_argument("--damping " + std::to_string(zeta) + ": expected a damping ratio in [0, 1)");
+    throw input::InputError("model " + m.name, 0, "damping", "expected a damping ratio in [0, 1), got " + model::value_text(zeta));
 
   LumpedAxis L;
   L.axis = m.axis;

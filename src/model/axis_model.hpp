@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "model/validation.hpp"
+
 namespace antservo::model {
 
 enum class Axis { Azimuth, Elevation };
@@ -45,11 +47,24 @@ struct RateLoop {
   double feedback_pole = kUnset;  ///< rad/s (report: 81)
 };
 
-/// A finding of AxisModel::validate(): the field (YAML key path), its value and the rule it breaks.
-struct ValidationIssue {
-  std::string field;  ///< e.g. "J_B", "mode_frequencies[2]", "rate_loop.forward_pole"
-  std::string value;  ///< the offending value as text
-  std::string rule;   ///< what was expected
+/// Most structural modes a model may list. Levy's condensed models of the 34-m to
+/// 70-m antennas keep 3 to 10 modes (the report's Table 5 lists 5 per axis); 40
+/// leaves room for finer models while bounding the work of every analysis (the
+/// state count grows by 2 per mode and the eigen-solvers with its cube).
+constexpr int kMaxModes = 40;
+
+/// Physical ranges of AxisModel::validate(), SI at the motor shaft. The 64-m and
+/// 70-m axes of Table 5 have inertias of 0.02 to 1 kg m^2 and frequencies of 1 to
+/// 100 rad/s; the bounds leave about three decades either side, so that any real
+/// axis fits and overflow (an inertia of 1e308, a frequency of 1e155) cannot.
+struct ModelLimits {
+  static constexpr double kInertiaMin = 1e-6, kInertiaMax = 1e6;        ///< kg m^2
+  static constexpr double kFrequencyMin = 1e-3, kFrequencyMax = 1e5;    ///< rad/s (structure, gear, hydraulics, loop corners)
+  static constexpr double kDOverCMax = 1e4;                             ///< 1/s
+  static constexpr double kGearRatioMin = 1.0, kGearRatioMax = 1e6;     ///< the report: 28 700
+  static constexpr double kInertiaRatioMax = 1e3;                       ///< J_i / J_B
+  static constexpr double kWeightMax = 10.0;                            ///< |a_i|
+  static constexpr double kLoopGainMax = 1e6;                           ///< K_r / omega_m^2 (the report: 25.01)
 };
 
 struct AxisModel {
@@ -66,10 +81,12 @@ struct AxisModel {
   double structural_damping = 0.0; ///< modal damping ratio zeta on the springs K_i, dimensionless (report ran 0)
   RateLoop rate_loop;
 
-  /// Every broken rule, empty when the model is usable. Rules: inertias, stiffness
-  /// frequencies and the hydraulic frequency positive and finite; D/C >= 0;
-  /// at least one mode; sum(a_i) <= 1; alidade present exactly for elevation;
-  /// damping ratio in [0, 1); rate-loop corners positive and gain >= 0.
+  /// Every broken rule, empty when the model is usable. Rules (ModelLimits): inertias,
+  /// stiffness frequencies, the hydraulic frequency and the loop corners within
+  /// their physical ranges; D/C in [0, 1e4]; 1 to kMaxModes modes; |a_i| <= 10 and
+  /// sum(a_i) <= 1; alidade present exactly for elevation; damping ratio in [0, 1);
+  /// rate-loop gain positive (0 leaves the loop open: the closed loop's response
+  /// to the command is identically zero).
   std::vector<ValidationIssue> validate() const;
   bool is_valid() const { return validate().empty(); }
 };

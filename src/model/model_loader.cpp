@@ -1,6 +1,7 @@
 #include "model/model_loader.hpp"
 
-#include <fstream>
+#include "io/input_file.hpp"
+#include "io/text.hpp"
 
 #include "model/embedded_files.hpp"
 #include "model/units.hpp"
@@ -103,7 +104,12 @@ AxisModel parse_model(const std::string& text, const std::string& file,
   const YAML::Node& root = doc.root();
   doc.reject_unknown_keys(root, "", kTopKeys);
   AxisModel m;
-  m.name = doc.string(doc.required(root, "", "name"), "name");
+  {
+    YAML::Node nn = doc.required(root, "", "name");
+    m.name = doc.string(nn, "name");
+    if (const std::string problem = io::name_problem(m.name); !problem.empty())
+      doc.fail("name", nn, "expected a name of letters, digits and . _ + - (it titles plots and names folders), got " + problem);
+  }
   {
     YAML::Node ax = doc.required(root, "", "axis");
     const std::string a = doc.string(ax, "axis");
@@ -137,6 +143,9 @@ AxisModel parse_model(const std::string& text, const std::string& file,
   const auto freqs = doc.number_list(fn, "mode_frequencies");
   const auto weights = doc.number_list(an, "a");
   if (freqs.empty()) doc.fail("mode_frequencies", fn, "expected at least one structural mode");
+  if (freqs.size() > static_cast<std::size_t>(kMaxModes))
+    doc.fail("mode_frequencies", fn, "expected at most " + std::to_string(kMaxModes) + " structural modes, got " +
+                                         std::to_string(freqs.size()));
   if (ratios.size() != freqs.size())
     doc.fail("inertia_ratios", rn, "expected " + std::to_string(freqs.size()) +
              " entries (one per entry of mode_frequencies), got " + std::to_string(ratios.size()));
@@ -215,8 +224,7 @@ AxisModel parse_model(const std::string& text, const std::string& file,
   const auto issues = m.validate();
   if (!issues.empty()) {
     const auto& i = issues.front();
-    const std::string top = i.field.substr(0, i.field.find_first_of(".["));
-    doc.fail(i.field, root[top], "expected " + i.rule + ", got " + i.value);
+    doc.fail_issue(i.field, i.value, i.rule);
   }
   return m;
 }
@@ -238,8 +246,8 @@ const char* builtin_file(const std::string& path) {
 
 AxisModel load_model(const std::string& path_or_name, const std::vector<input::Override>& overrides,
                      const LoadRequest& request) {
-  if (std::ifstream in(path_or_name); in)
-    return parse_model(std::string(std::istreambuf_iterator<char>(in), {}), path_or_name, overrides, request);
+  if (io::path_exists(path_or_name))
+    return parse_model(io::read_input_file(path_or_name, "model file"), path_or_name, overrides, request);
   for (const auto& name : builtin_model_names())
     if (name == path_or_name) {
       const std::string path = "models/" + name + ".yaml";

@@ -1,8 +1,11 @@
 #include "model/yaml_util.hpp"
 
 #include <cmath>
-#include <fstream>
+#include <map>
 #include <sstream>
+
+#include "io/input_file.hpp"
+#include "io/text.hpp"
 
 namespace antservo::input {
 
@@ -19,11 +22,49 @@ std::string format(const std::string& file, int line, const std::string& key,
 }
 std::string describe(const YAML::Node& node) {
   if (!node.IsDefined() || node.IsNull()) return "nothing";
-  if (node.IsScalar()) return "'" + node.Scalar() + "'";
+  if (node.IsScalar()) return "'" + io::printable(node.Scalar()) + "'";
   if (node.IsSequence()) return "a list";
   if (node.IsMap()) return "a mapping";
   return "an unknown node";
 }
+// Walks the parsed tree once: every mapping key a text scalar, no key twice in one
+// mapping (yaml-cpp keeps the first and drops the rest silently), every scalar
+// usable text, a bounded depth and node count (aliases are walked through, so the
+// count also bounds an alias bomb).
+constexpr int kMaxDepth = 64;
+constexpr long kMaxNodes = 200000;
+constexpr std::size_t kMaxScalarLength = 4096;
+void check_tree(const std::string& file, const YAML::Node& n, const std::string& path, int depth, long& count) {
+  if (++count > kMaxNodes)
+    throw InputError(file, n.Mark().line + 1, path, "more than " + std::to_string(kMaxNodes) + " YAML nodes (an alias bomb?)");
+  if (depth > kMaxDepth)
+    throw InputError(file, n.Mark().line + 1, path, "nested deeper than " + std::to_string(kMaxDepth) + " levels");
+  if (n.IsScalar()) {
+    if (n.Scalar().size() > kMaxScalarLength)
+      throw InputError(file, n.Mark().line + 1, path, "a value of " + std::to_string(n.Scalar().size()) +
+                                                          " characters (at most " + std::to_string(kMaxScalarLength) + ")");
+    const std::string problem = io::text_problem(n.Scalar());
+    if (!problem.empty()) throw InputError(file, n.Mark().line + 1, path, "the value has " + problem);
+  } else if (n.IsSequence()) {
+    for (std::size_t i = 0; i < n.size(); ++i) check_tree(file, n[i], path + "[" + std::to_string(i) + "]", depth + 1, count);
+  } else if (n.IsMap()) {
+    std::map<std::string, int> seen;
+    for (auto it = n.begin(); it != n.end(); ++it) {
+      const int line = it->first.Mark().line + 1;
+      if (!it->first.IsScalar()) throw InputError(file, line, path, "a mapping key must be text, got a list or a mapping");
+      const std::string key = it->first.Scalar();
+      const std::string problem = io::text_problem(key);
+      if (!problem.empty()) throw InputError(file, line, path, "a key has " + problem);
+      const std::string full = path.empty() ? key : path + "." + key;
+      const auto [at, inserted] = seen.emplace(key, line);
+      if (!inserted)
+        throw InputError(file, line, full, "duplicate key: also given at line " + std::to_string(at->second) +
+                                               " (each key may appear once in a mapping)");
+      check_tree(file, it->second, full, depth + 1, count);
+    }
+  }
+}
+
 bool is_prefix_path(const std::string& a, const std::string& b) {
   // a == b, or a is an ancestor of b ("x" of "x.y" or "x[2]").
   if (b.compare(0, a.size(), a) != 0) return false;
@@ -56,7 +97,12 @@ Document::Document(const std::string& text, std::string file, const std::vector<
     throw InputError(file_, e.mark.line + 1, "", "YAML syntax error: " + e.msg);
   }
   if (!root_.IsMap()) throw InputError(file_, 0, "", "expected a mapping of keys at the top level");
+  long count = 0;
+  check_tree(file_, root_, "", 0, count);
   for (const auto& ov : overrides_) {
+    for (const std::string& t : {ov.key, ov.value})
+      if (const std::string problem = io::text_problem(t); !problem.empty())
+        throw InputError(file_, 0, io::printable(ov.key), "--set: the override has " + problem);
     YAML::Node value;
     try {
       value = YAML::Load(ov.value);
@@ -79,15 +125,13 @@ Document::Document(const std::string& text, std::string file, const std::vector<
       node.reset(node[parts[i]]);
     }
     node[parts.back()] = value;
+    long n = 0;
+    check_tree(file_, value, ov.key, 1, n);
   }
 }
 
 Document Document::from_file(const std::string& path, const std::vector<Override>& overrides) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "", "cannot open the file for reading");
-  std::ostringstream os;
-  os << in.rdbuf();
-  return Document(os.str(), path, overrides);
+  return Document(io::read_input_file(path, "input file"), path, overrides);
 }
 
 const Override* Document::override_for(const std::string& path) const {
@@ -106,6 +150,48 @@ void Document::fail(const std::string& key_path, const YAML::Node& at, const std
   if (const Override* ov = override_for(key_path))
     throw InputError(file_, 0, key_path, "(from --set " + ov->key + "=" + ov->value + ") " + message);
   throw InputError(file_, line_of(key_path, at), key_path, message);
+}
+
+YAML::Node Document::find(const std::string& path) const {
+  YAML::Node node = root_;
+  std::size_t i = 0;
+  while (i < path.size()) {
+    std::size_t j = path.find_first_of(".[", i);
+    if (j == std::string::npos) j = path.size();
+    YAML::Node next;
+    if (j > i) {
+      const std::string key = path.substr(i, j - i);
+      const YAML::Node& cur = node;  // const lookups: never insert a key
+      if (!cur.IsMap() || !cur[key].IsDefined()) return node;
+      next = cur[key];
+    } else if (path[i] == '[') {
+      const std::size_t close = path.find(']', i);
+      if (close == std::string::npos || !node.IsSequence()) return node;
+      std::size_t idx = 0;
+      try {
+        idx = std::stoul(path.substr(i + 1, close - i - 1));
+      } catch (const std::exception&) {
+        return node;
+      }
+      const YAML::Node& cur = node;
+      if (idx >= cur.size()) return node;
+      next = cur[idx];
+      j = close + 1;
+    } else {  // '.'
+      i = j + 1;
+      continue;
+    }
+    node.reset(next);
+    i = j;
+  }
+  return node;
+}
+
+void Document::fail_issue(const std::string& field, const std::string& value, const std::string& rule) const {
+  const YAML::Node at = find(field);
+  std::string message = "expected " + rule + ", got " + value;
+  if (at.IsScalar() && at.Scalar() != value) message += " (written as " + io::printable(at.Scalar()) + ")";
+  fail(field, at, message);
 }
 
 void Document::require_map(const YAML::Node& node, const std::string& path) const {
@@ -156,6 +242,13 @@ long Document::integer(const YAML::Node& node, const std::string& path) const {
   } catch (const YAML::Exception&) {
     fail(path, node, "expected an integer, got " + describe(node));
   }
+  return v;
+}
+
+long Document::integer(const YAML::Node& node, const std::string& path, long min, long max) const {
+  const long v = integer(node, path);
+  if (v < min || v > max)
+    fail(path, node, "expected an integer from " + std::to_string(min) + " to " + std::to_string(max) + ", got " + describe(node));
   return v;
 }
 

@@ -39,8 +39,11 @@ Override parse_override(const std::string& text);
 class Document {
  public:
   /// Parses `text`; `file` is the name used in messages. Throws InputError on a
-  /// YAML syntax error (with its line) or a bad override.
+  /// YAML syntax error (with its line), a bad override, a key given twice in one
+  /// mapping (naming both lines), a non-text key, a value with control characters
+  /// or malformed UTF-8, or a tree deeper than 64 levels or over 200 000 nodes.
   Document(const std::string& text, std::string file, const std::vector<Override>& overrides = {});
+  /// Reads `path` with io::read_input_file (a regular file of bounded size).
   static Document from_file(const std::string& path, const std::vector<Override>& overrides = {});
 
   const YAML::Node& root() const { return root_; }
@@ -58,11 +61,20 @@ class Document {
 
   double number(const YAML::Node& node, const std::string& path) const;
   long integer(const YAML::Node& node, const std::string& path) const;
+  /// An integer in [min, max]; outside is an error naming the bounds (never wrapped).
+  long integer(const YAML::Node& node, const std::string& path, long min, long max) const;
   std::string string(const YAML::Node& node, const std::string& path) const;
   bool boolean(const YAML::Node& node, const std::string& path) const;
   std::vector<double> number_list(const YAML::Node& node, const std::string& path) const;
 
   int line_of(const std::string& path, const YAML::Node& at) const;
+
+  /// The node at a key path ("machine.clearance_motor_rad", "a[2]"), or the deepest
+  /// existing ancestor (the root at worst): where a message about the path points.
+  YAML::Node find(const std::string& path) const;
+  /// Fails at the key of a validate() finding: "expected RULE, got VALUE", with the
+  /// value as written in the file when the finding's value is converted (e.g. SI).
+  [[noreturn]] void fail_issue(const std::string& field, const std::string& value, const std::string& rule) const;
 
  private:
   const Override* override_for(const std::string& path) const;

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "hydraulics/fluid_power.hpp"
+#include "model/yaml_util.hpp"
 
 namespace antservo::multibody {
 
@@ -373,6 +374,36 @@ SimTK::Body::Rigid rotor(double J) {
 
 }  // namespace
 
+model::ValidationIssues MachineOptions::validate() const {
+  using model::check_range;
+  model::ValidationIssues out;
+  check_range(out, "clearance_motor_rad", clearance, 0.0, 10.0, "backlash clearance in motor rad");
+  if (backlash && !(clearance > 0.0))
+    out.push_back({"clearance_motor_rad", model::value_text(clearance), "a positive clearance (backlash is on)"});
+  check_range(out, "contact_damping_ratio", contact_damping_ratio, 0.0, 2.0, "mesh contact damping ratio");
+  check_range(out, "countertorque_pressure", countertorque_pressure, 0.0, 1e8, "countertorque pressure in Pa");
+  check_range(out, "countertorque_displacement", countertorque_displacement, 0.0, 1e-2, "countertorque motor displacement in m^3/rad");
+  check_range(out, "valve_bandwidth_hz", valve_bandwidth_hz, 0.0, 1e4, "valve bandwidth in Hz (0: ideal valve)");
+  if (torque_bias) {
+    check_range(out, "torque_bias.min_motor_Nm", torque_bias_profile.T_min, 0.0, 1e6, "torque in N m at the motor shaft");
+    check_range(out, "torque_bias.gain", torque_bias_profile.gain, 0.0, 1e3, "dimensionless gain");
+    check_range(out, "torque_bias.max_motor_Nm", torque_bias_profile.T_max, 0.0, 1e6, "torque in N m at the motor shaft");
+    if (torque_bias_profile.T_max < torque_bias_profile.T_min)
+      out.push_back({"torque_bias.max_motor_Nm", model::value_text(torque_bias_profile.T_max), "max_motor_Nm >= min_motor_Nm"});
+  }
+  if (control_motor_mesh) {
+    check_range(out, "control_motor_mesh.inertia_fraction", control_motor_inertia_fraction, 0.0, 1.0, "fraction of J_m/4", true);
+    if (control_motor_inertia_fraction >= 1.0) out.push_back({"control_motor_mesh.inertia_fraction", model::value_text(control_motor_inertia_fraction), "a fraction below 1"});
+    check_range(out, "control_motor_mesh.stiffness", control_motor_stiffness, 0.0, 1e12, "mesh stiffness in N m/rad", true);
+    check_range(out, "control_motor_mesh.clearance_motor_rad", control_motor_clearance, 0.0, 10.0, "clearance in motor rad");
+  }
+  check_range(out, "position_gain", position_gain, 0.0, 1e3, "position loop gain in 1/s");
+  check_range(out, "rate_limit", rate_limit, 0.0, 1e5, "rate limit in motor rad/s (0: none)");
+  check_range(out, "accel_limit", accel_limit, 0.0, 1e7, "acceleration limit in motor rad/s^2 (0: none)");
+  check_range(out, "accel_tracking_rate", accel_tracking_rate, 0.0, 1e5, "tracking rate in 1/s", true);
+  return out;
+}
+
 MachineParameters machine_parameters(const model::AxisModel& model, const linear::LumpedAxisOptions& lump_options,
                                      const hydraulics::DriveDesign& design, const MachineOptions& options) {
   MachineParameters p;
@@ -389,9 +420,12 @@ AxisMachine::AxisMachine(const MachineParameters& params, MachineInputs inputs)
   Impl& m = *impl_;
   const auto& ax = m.p.axis;
   const auto& o = m.p.options;
-  if (o.backlash && !(o.clearance > 0.0)) throw std::invalid_argument("backlash on needs a positive clearance");
-  if (o.accel_limit > 0.0 && !(o.accel_tracking_rate > 0.0))
-    throw std::invalid_argument("an acceleration limit needs a positive accel_tracking_rate");
+  model::throw_if_invalid(o.validate(), "MachineOptions");
+  if (o.countertorque_pressure > m.p.drive.valve.P_S)
+    model::throw_if_invalid({{"countertorque_pressure", model::value_text(o.countertorque_pressure) + " Pa",
+                              "a countertorque pressure at most the supply pressure " + model::value_text(m.p.drive.valve.P_S) +
+                                  " Pa (the countertorque motors are fed from the supply through a regulator)"}},
+                            "MachineParameters");
   m.V = m.p.drive.displacement;
   m.line = m.p.drive.line;
   if (!o.leakage) m.line.leakage = 0.0;
@@ -417,9 +451,6 @@ AxisMachine::AxisMachine(const MachineParameters& params, MachineInputs inputs)
   m.has_rotors = o.control_motor_mesh;
   const double f = m.has_rotors ? o.control_motor_inertia_fraction : 0.0;
   if (m.has_rotors) {
-    if (!(f > 0.0 && f < 1.0)) throw std::invalid_argument("control_motor_inertia_fraction must be in (0, 1)");
-    if (!(o.control_motor_stiffness > 0.0)) throw std::invalid_argument("control_motor_stiffness must be positive");
-    if (!(o.control_motor_clearance >= 0.0)) throw std::invalid_argument("control_motor_clearance must be non-negative");
     m.control_mesh.stiffness = o.control_motor_stiffness;
     m.control_mesh.clearance = o.control_motor_clearance;
     m.control_mesh.contact_damping = o.contact_damping_ratio * 2.0 * std::sqrt(o.control_motor_stiffness * f * ax.J_m / kReducers);

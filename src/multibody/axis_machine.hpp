@@ -75,6 +75,17 @@ struct MachineOptions {
   /// clamp engages or lets go).
   double accel_limit = 0.0;
   double accel_tracking_rate = 50.0;  ///< w_a, 1/s: well above a position loop of about 1/s
+
+  /// Every broken rule, empty when usable; field names are the scenario's machine.*
+  /// keys, values SI at the motor shaft. Ranges: clearances [0, 10] motor rad (the
+  /// shipped 0.02 is 0.04 mdeg at the axis), positive when backlash is on; contact
+  /// damping ratio [0, 2]; countertorque pressure [0, 1e8] Pa and displacement
+  /// [0, 1e-2] m^3/rad; valve bandwidth [0, 1e4] Hz; torque-bias torques [0, 1e6]
+  /// N m with max >= min and gain [0, 1e3]; control-motor inertia fraction (0, 1) and
+  /// stiffness (0, 1e12] N m/rad; position gain [0, 1e3] 1/s; rate limit [0, 1e5]
+  /// motor rad/s; acceleration limit [0, 1e7] motor rad/s^2 with tracking rate
+  /// (0, 1e5] 1/s.
+  model::ValidationIssues validate() const;
 };
 
 struct MachineParameters {

@@ -1,9 +1,16 @@
 #include "report/gnuplot.hpp"
 
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <sstream>
+
+#include "io/output_file.hpp"
 
 namespace antservo::report {
 
@@ -11,9 +18,19 @@ namespace {
 bool ends_with(const std::string& s, const std::string& e) {
   return s.size() >= e.size() && s.compare(s.size() - e.size(), e.size(), e) == 0;
 }
+// A gnuplot single-quoted string: '' stands for ', and no substitution (backquotes,
+// macros, escapes) happens inside single quotes; a newline or other control
+// character would end the command and start another (a line starting with '!' is
+// a shell command), so every one becomes a space. File names with control
+// characters are refused before they get here (plot_option, the loaders).
 std::string quote(const std::string& s) {
   std::string o = "'";
-  for (char c : s) o += (c == '\'') ? std::string("''") : std::string(1, c);
+  for (char c : s) {
+    const unsigned char u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7F) o += ' ';
+    else if (c == '\'') o += "''";
+    else o += c;
+  }
   return o + "'";
 }
 }  // namespace
@@ -43,11 +60,68 @@ namespace {
 void run_gnuplot(const std::string& script, const std::string& path) {
   if (std::system("command -v gnuplot >/dev/null 2>&1") != 0)
     throw PlotError("gnuplot is not installed (scripts/install-deps.sh installs gnuplot-nox); no plot written to " + path);
-  FILE* p = popen("gnuplot 1>&2", "w");
-  if (!p) throw PlotError("cannot start gnuplot");
+  // The output file must be writable before gnuplot runs (gnuplot would otherwise
+  // write the plot to its standard output); creating it here also says why not.
+  try {
+    io::OutputFile probe(path);
+    probe.close();
+  } catch (const io::WriteError& e) {
+    throw PlotError(e.what());
+  }
+  // gnuplot's messages go to a private temporary file: shown with the error when it
+  // fails, never leaked to the terminal as warnings.
+  char log_name[] = "/tmp/antservo-gnuplot-XXXXXX";
+  const int log_fd = mkstemp(log_name);
+  if (log_fd < 0) throw PlotError("cannot create a temporary file for gnuplot's messages");
+  ::close(log_fd);
+  const std::string command = std::string("gnuplot >") + log_name + " 2>&1";
+  FILE* p = popen(command.c_str(), "w");
+  if (!p) {
+    std::remove(log_name);
+    throw PlotError("cannot start gnuplot");
+  }
   std::fwrite(script.data(), 1, script.size(), p);
-  const int rc = pclose(p);
-  if (rc != 0) throw PlotError("gnuplot failed writing " + path + " (exit " + std::to_string(rc) + ")");
+  const int status = pclose(p);
+  std::string messages;
+  {
+    std::ifstream in(log_name);
+    std::string line;
+    while (std::getline(in, line) && messages.size() < 600) {
+      if (line.find_first_not_of(" ^") == std::string::npos) continue;
+      messages += (messages.empty() ? "" : " | ") + line;
+    }
+  }
+  std::remove(log_name);
+  const int rc = status == -1 ? -1 : (WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status));
+  if (rc != 0) throw PlotError("gnuplot failed writing " + path + " (exit " + std::to_string(rc) + ")" + (messages.empty() ? "" : ": " + messages));
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0 || st.st_size == 0)
+    throw PlotError("gnuplot wrote nothing to " + path + (messages.empty() ? "" : ": " + messages));
+}
+
+/// For each 1-based column of `csv` asked for, whether any data row has a finite value there.
+std::vector<bool> columns_with_data(const std::string& csv, const std::vector<int>& columns) {
+  std::vector<bool> found(columns.size(), false);
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);  // header
+  std::size_t left = columns.size();
+  while (left > 0 && std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ls(line);
+    for (std::string c; std::getline(ls, c, ',');) cells.push_back(c);
+    for (std::size_t k = 0; k < columns.size(); ++k) {
+      if (found[k] || columns[k] < 1 || static_cast<std::size_t>(columns[k]) > cells.size()) continue;
+      const std::string& c = cells[static_cast<std::size_t>(columns[k] - 1)];
+      char* end = nullptr;
+      const double v = std::strtod(c.c_str(), &end);
+      if (end != c.c_str() && std::isfinite(v)) {
+        found[k] = true;
+        --left;
+      }
+    }
+  }
+  return found;
 }
 }  // namespace
 
@@ -60,12 +134,24 @@ void write_timeseries_plot(const std::string& path, const std::string& title, co
   if (x.from < x.to) s << "set xrange [" << x.from << ":" << x.to << "]\n";
   s << "set multiplot layout " << panels.size() << ",1 title " << quote(title) << "\n";
   for (std::size_t i = 0; i < panels.size(); ++i) {
-    s << "set ylabel " << quote(panels[i].ylabel) << "\n";
+    // A column with no finite value (e.g. no backlash opening in any run) is drawn
+    // as an empty legend entry: gnuplot refuses a plot whose points are all undefined.
+    std::vector<int> cols;
+    for (const auto& c : panels[i].columns) cols.push_back(c.first);
+    const std::vector<bool> has = columns_with_data(csv, cols);
+    bool any = false;
+    for (bool h : has) any = any || h;
+    s << "set ylabel " << quote(panels[i].ylabel) << "\n" << (any ? "set autoscale y\n" : "set yrange [0:1]\n");
     s << (i + 1 == panels.size() ? "set xlabel " + quote(x.label) + "\n" : std::string("unset xlabel\n"));
     s << "plot ";
-    for (std::size_t k = 0; k < panels[i].columns.size(); ++k)
-      s << (k ? ", " : "") << quote(csv) << " using 1:" << panels[i].columns[k].first << " with "
-        << (x.points ? "linespoints pt 7 ps 0.8" : "lines") << " lw 1.5 title " << quote(panels[i].columns[k].second);
+    for (std::size_t k = 0; k < panels[i].columns.size(); ++k) {
+      s << (k ? ", " : "");
+      if (has[k])
+        s << quote(csv) << " using 1:" << panels[i].columns[k].first << " with " << (x.points ? "linespoints pt 7 ps 0.8" : "lines")
+          << " lw 1.5 title " << quote(panels[i].columns[k].second);
+      else
+        s << "NaN with lines lw 1.5 title " << quote(panels[i].columns[k].second + " (no data)");
+    }
     s << "\n";
   }
   s << "unset multiplot\nset output\n";

@@ -4,11 +4,21 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "io/text.hpp"
+
 namespace antservo::report {
 
 JsonWriter::~JsonWriter() = default;
 
-std::string JsonWriter::escape(const std::string& s) {
+std::string JsonWriter::escape(const std::string& text) {
+  // JSON text is UTF-8: malformed bytes (not from the loaders, which refuse them)
+  // are written as U+FFFD rather than producing an invalid file.
+  std::string s;
+  if (io::is_valid_utf8(text)) {
+    s = text;
+  } else {
+    for (unsigned char c : text) s += c < 0x80 ? std::string(1, static_cast<char>(c)) : std::string("\xEF\xBF\xBD");
+  }
   std::string o = "\"";
   for (unsigned char c : s) {
     switch (c) {

@@ -162,6 +162,10 @@ CvodeIntegrator::Status CvodeIntegrator::advance(double t_out, double& t, double
     CVodeGetRootInfo(m.mem, m.roots.data());
     return Status::Root;
   }
+  if (flag == CV_TOO_MUCH_WORK) {  // max_steps_per_call taken: the caller checks its budget and goes on
+    m.error.clear();
+    return Status::StepLimit;
+  }
   if (flag < 0) {
     if (m.error.empty()) m.error = "CVode returned flag " + std::to_string(flag);
     return Status::Failed;

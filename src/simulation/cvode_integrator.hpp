@@ -56,9 +56,10 @@ class ANTSERVO_CVODE_API CvodeIntegrator {
   CvodeIntegrator(const CvodeIntegrator&) = delete;
   CvodeIntegrator& operator=(const CvodeIntegrator&) = delete;
 
-  enum class Status { Reached, Root, Failed };
+  enum class Status { Reached, Root, StepLimit, Failed };
   /// Advances towards t_out; on return `t` and `y` hold where it stopped: t_out,
-  /// a located root (roots_found() says which, +1/-1 direction), or the failure point.
+  /// a located root (roots_found() says which, +1/-1 direction), the point after
+  /// max_steps_per_call steps (StepLimit: call again to go on), or the failure point.
   Status advance(double t_out, double& t, double* y);
   const std::vector<int>& roots_found() const;
   /// Restarts after a discontinuity at (t, y) (e.g. a contact change).

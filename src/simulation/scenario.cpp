@@ -2,9 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <sstream>
 
+#include "io/input_file.hpp"
+#include "io/text.hpp"
 #include "model/model_loader.hpp"
 #include "model/units.hpp"
 
@@ -115,6 +116,25 @@ multibody::MachineInputs Scenario::inputs() const {
 
 namespace {
 
+/// Why a table name from a scenario cannot be read, or empty: it must end in .csv
+/// and lie in the scenario's folder or below it (relative, no '..' component), so a
+/// shared scenario file cannot make the tool read files elsewhere.
+std::string table_path_problem(const std::string& name) {
+  if (name.empty()) return "expected a CSV file name, got nothing";
+  if (name[0] == '/') return "expected a path relative to the scenario's folder, got the absolute path '" + io::printable(name) + "'";
+  std::size_t i = 0;
+  while (i <= name.size()) {
+    std::size_t j = name.find('/', i);
+    if (j == std::string::npos) j = name.size();
+    if (name.compare(i, j - i, "..") == 0 && j - i == 2)
+      return "expected a path inside the scenario's folder (no '..' component), got '" + io::printable(name) + "'";
+    i = j + 1;
+  }
+  if (name.size() < 4 || name.compare(name.size() - 4, 4, ".csv") != 0)
+    return "expected a file name ending in .csv, got '" + io::printable(name) + "'";
+  return "";
+}
+
 Profile read_profile(const Document& doc, const YAML::Node& n, const std::string& path, bool position,
                      const std::string& base_dir) {
   doc.require_map(n, path);
@@ -163,23 +183,34 @@ Profile read_profile(const Document& doc, const YAML::Node& n, const std::string
   } else if (kind_name == "table") {
     p.kind = Profile::Kind::Table;
     YAML::Node f = doc.required(n, path, "file");
-    std::string file = doc.string(f, path + ".file");
-    if (!file.empty() && file[0] != '/') file = base_dir + file;
-    std::ifstream in(file);
-    if (!in) doc.fail(path + ".file", f, "cannot open the CSV table '" + file + "'");
+    const std::string name = doc.string(f, path + ".file");
+    if (const std::string problem = table_path_problem(name); !problem.empty()) doc.fail(path + ".file", f, problem);
+    const std::string file = base_dir + name;
+    std::string text;
+    try {
+      text = io::read_input_file(file, "CSV table");
+    } catch (const input::InputError& e) {
+      doc.fail(path + ".file", f, e.what());
+    }
+    std::istringstream in(text);
     std::string line;
     int ln = 0;
     while (std::getline(in, line)) {
       ++ln;
+      if (!line.empty() && line.back() == '\r') line.pop_back();
       if (line.empty() || line[0] == '#') continue;
       double a = 0, b = 0;
       char comma = 0;
       std::istringstream ls(line);
-      if (!(ls >> a >> comma >> b) || comma != ',') {
+      if (!(ls >> a >> comma >> b) || comma != ',' || !(ls >> std::ws).eof()) {
         if (ln == 1) continue;  // header row
-        throw input::InputError(file, ln, "", "expected 'time_s,value' with two numbers, got '" + line + "'");
+        // The line itself is not echoed: a table is data, and its message names where.
+        throw input::InputError(file, ln, "", "expected 'time_s,value': two numbers separated by a comma");
       }
+      if (!std::isfinite(a) || !std::isfinite(b)) throw input::InputError(file, ln, "", "expected finite numbers");
       if (!p.t.empty() && !(a > p.t.back())) throw input::InputError(file, ln, "", "times must increase");
+      if (p.t.size() >= kMaxTableRows)
+        throw input::InputError(file, ln, "", "more than " + std::to_string(kMaxTableRows) + " rows (the limit of a table)");
       p.t.push_back(a);
       p.v.push_back(b);
     }
@@ -199,11 +230,18 @@ Scenario load_scenario(const std::string& path, const std::vector<input::Overrid
   Document doc = Document::from_file(path, overrides);
   const YAML::Node& root = doc.root();
   doc.reject_unknown_keys(root, "", {"name", "model", "modes", "damping", "units", "machine", "drive", "command",
-                                     "wind", "duration", "output_interval", "tolerance", "integrator", "derivative"});
+                                     "wind", "duration", "output_interval", "tolerance", "integrator", "derivative",
+                                     "max_steps_per_second"});
   Scenario s;
   s.file = path;
   const std::string base = path.find('/') == std::string::npos ? "" : path.substr(0, path.rfind('/') + 1);
-  s.name = doc.string(doc.required(root, "", "name"), "name");
+  {
+    YAML::Node nn = doc.required(root, "", "name");
+    s.name = doc.string(nn, "name");
+    if (const std::string problem = io::name_problem(s.name); !problem.empty())
+      doc.fail("name", nn, "expected a name of letters, digits and . _ + - (it names the output folder out/<name> and titles "
+                           "the plots), got " + problem);
+  }
   {
     YAML::Node u = doc.required(root, "", "units");
     doc.require_map(u, "units");
@@ -218,12 +256,20 @@ Scenario load_scenario(const std::string& path, const std::vector<input::Overrid
   }
   YAML::Node mn = doc.required(root, "", "model");
   std::string model_path = doc.string(mn, "model");
-  std::ifstream probe(base + model_path);
-  if (!model_path.empty() && model_path[0] != '/' && probe) model_path = base + model_path;
+  {
+    bool builtin = false;
+    for (const auto& b : model::builtin_model_names()) builtin = builtin || b == model_path;
+    const auto ends = [&](const char* e) {
+      const std::size_t n = std::char_traits<char>::length(e);
+      return model_path.size() >= n && model_path.compare(model_path.size() - n, n, e) == 0;
+    };
+    if (!builtin && !ends(".yaml") && !ends(".yml"))
+      doc.fail("model", mn, "expected a built-in model name or a model file ending in .yaml or .yml, got '" + model_path + "'");
+    if (!builtin && model_path[0] != '/') model_path = base + model_path;
+  }
   model::LoadRequest req;
   if (YAML::Node m = root["modes"]; m.IsDefined()) {
-    s.lump.modes = static_cast<int>(doc.integer(m, "modes"));
-    if (s.lump.modes < 1) doc.fail("modes", m, "expected at least 1 mode, got " + m.Scalar());
+    s.lump.modes = static_cast<int>(doc.integer(m, "modes", 1, model::kMaxModes));
     req.modes = s.lump.modes;
   }
   s.model = model::load_model(model_path, {}, req);
@@ -375,6 +421,8 @@ Scenario load_scenario(const std::string& path, const std::vector<input::Overrid
     s.simulation.tolerance = doc.number(n, "tolerance");
     if (!(s.simulation.tolerance > 0.0 && s.simulation.tolerance < 1e-2)) doc.fail("tolerance", n, "expected a relative tolerance in (0, 1e-2)");
   }
+  if (YAML::Node n = root["max_steps_per_second"]; n.IsDefined())
+    s.simulation.max_steps_per_second = doc.number(n, "max_steps_per_second");
   if (YAML::Node n = root["integrator"]; n.IsDefined()) {
     try {
       s.simulation.integrator = parse_integrator(doc.string(n, "integrator"));
@@ -389,7 +437,75 @@ Scenario load_scenario(const std::string& path, const std::vector<input::Overrid
       doc.fail("derivative", n, e.what());
     }
   }
+  // The structs' own rules (the same ones a library caller meets), at the key's line.
+  for (const auto& issue : s.validate()) doc.fail_issue(issue.field, issue.value, issue.rule);
   return s;
+}
+
+model::ValidationIssues Profile::validate(const std::string& path, const ProfileLimits& limits) const {
+  using model::check_range;
+  model::ValidationIssues out;
+  const double vmax = limits.value;
+  const std::string u = limits.unit;
+  auto time_ok = [&](const char* key, double v) { check_range(out, path + "." + key, v, 0.0, SimulationLimits::kMaxDuration, "time in s"); };
+  auto value_ok = [&](const char* key, double v) { check_range(out, path + "." + key, v, -vmax, vmax, "value in " + u); };
+  switch (kind) {
+    case Kind::None: break;
+    case Kind::Constant: value_ok("value", value); break;
+    case Kind::Step: time_ok("time", time); value_ok("value", value); break;
+    case Kind::Ramp:
+      time_ok("time", time);
+      check_range(out, path + ".rate", rate, -vmax * 1e3, vmax * 1e3, "rate in " + u + " per s");
+      check_range(out, path + ".max", max, 0.0, vmax, "limit in " + u + " (0: none)");
+      break;
+    case Kind::Sine:
+      time_ok("time", time);
+      value_ok("amplitude", amplitude);
+      value_ok("mean", mean);
+      check_range(out, path + ".frequency", frequency, 0.0, 1e4, "frequency in Hz", true);
+      break;
+    case Kind::Slew:
+      time_ok("time", time);
+      value_ok("distance", distance);
+      check_range(out, path + ".max_rate", max_rate, 0.0, 1e3, "rate in deg/s", true);
+      check_range(out, path + ".max_accel", max_accel, 0.0, 1e4, "acceleration in deg/s^2", true);
+      break;
+    case Kind::Table:
+      if (t.empty() || t.size() != v.size()) out.push_back({path + ".file", std::to_string(t.size()) + " rows", "a table of at least one row"});
+      if (t.size() > kMaxTableRows) out.push_back({path + ".file", std::to_string(t.size()) + " rows", "at most " + std::to_string(kMaxTableRows) + " rows"});
+      for (std::size_t i = 0; i < t.size() && i < v.size(); ++i) {
+        if (!(std::isfinite(t[i]) && std::abs(t[i]) <= SimulationLimits::kMaxDuration) || (i > 0 && !(t[i] > t[i - 1])))
+          out.push_back({path + ".file", "row " + std::to_string(i + 1) + " time " + model::value_text(t[i]), "increasing finite times within 1e6 s"});
+        if (!(std::isfinite(v[i]) && std::abs(v[i]) <= vmax))
+          out.push_back({path + ".file", "row " + std::to_string(i + 1) + " value " + model::value_text(v[i]), "values within +-" + model::value_text(vmax) + " " + u});
+        if (out.size() > 0) break;
+      }
+      break;
+  }
+  return out;
+}
+
+model::ValidationIssues Scenario::validate() const {
+  model::ValidationIssues out;
+  if (const std::string problem = io::name_problem(name); !problem.empty())
+    out.push_back({"name", io::printable(name), "a name of letters, digits and . _ + - (not " + problem + ")"});
+  for (auto& i : model.validate()) out.push_back(i);
+  if (lump.modes != -1 && (lump.modes < 1 || lump.modes > static_cast<int>(model.modes.size())))
+    out.push_back({"modes", std::to_string(lump.modes), "1 to the " + std::to_string(model.modes.size()) + " modes the model lists"});
+  if (lump.damping && !(std::isfinite(*lump.damping) && *lump.damping >= 0.0 && *lump.damping < 1.0))
+    out.push_back({"damping", model::value_text(*lump.damping), "a damping ratio in [0, 1)"});
+  for (auto& i : model::prefixed(drive.validate(), "drive")) out.push_back(i);
+  for (auto& i : model::prefixed(machine.validate(), "machine")) out.push_back(i);
+  if (std::isfinite(machine.countertorque_pressure) && machine.countertorque_pressure > drive.P_S)
+    out.push_back({"machine.countertorque_pressure", model::value_text(machine.countertorque_pressure / units::kPsiToPa) + " psi",
+                   "a countertorque pressure at most the supply pressure " + model::value_text(drive.P_S / units::kPsiToPa) +
+                       " psi (the countertorque motors are fed from the supply through a regulator)"});
+  if (position_command && !(machine.position_gain > 0.0))
+    out.push_back({"machine.position_gain", model::value_text(machine.position_gain), "a position gain > 0 (1/s) for a position command"});
+  for (auto& i : command.validate("command", position_command ? ProfileLimits{1e4, "deg"} : ProfileLimits{10.0, "deg/s"})) out.push_back(i);
+  for (auto& i : wind.validate("wind", ProfileLimits{1e10, "N-m"})) out.push_back(i);
+  for (auto& i : simulation.validate()) out.push_back(i);
+  return out;
 }
 
 multibody::MachineParameters machine_parameters(const Scenario& sc) {

@@ -17,6 +17,15 @@
 
 namespace antservo::simulation {
 
+/// Most rows of a scenario's CSV table.
+constexpr std::size_t kMaxTableRows = 200000;
+
+/// The magnitude a profile's values may reach, in its unit (axis units).
+struct ProfileLimits {
+  double value = 0.0;  ///< |value|, |amplitude|, |distance|, table values
+  const char* unit = "";
+};
+
 /// A scalar time function, piecewise from a few kinds (see scenario.cpp).
 struct Profile {
   enum class Kind { None, Constant, Step, Ramp, Sine, Table, Slew };
@@ -26,6 +35,12 @@ struct Profile {
   std::vector<double> t, v;  ///< table
   double operator()(double t) const;  ///< value (axis units)
   double derivative(double t) const;  ///< d/dt, analytic (per second; a step's jump is not included)
+  /// Every broken rule, fields under `path` ("command", "wind"): finite values within
+  /// the limits (a rate command within +-10 deg/s, a position within +-1e4 deg, wind
+  /// within +-1e10 N-m at the axis), times in [0, 1e6] s, sine frequency (0, 1e4] Hz,
+  /// slew rate (0, 1e3] deg/s and acceleration (0, 1e4] deg/s^2, a table of 1 to
+  /// kMaxTableRows rows with increasing times.
+  model::ValidationIssues validate(const std::string& path, const ProfileLimits& limits) const;
 };
 
 struct Scenario {
@@ -41,6 +56,10 @@ struct Scenario {
   SimulationOptions simulation;
   /// Time functions at the motor shaft for the machine.
   multibody::MachineInputs inputs() const;
+  /// Every broken rule of the parts (model, drive.*, machine.*, command.*, wind.*,
+  /// the simulation keys), fields as the scenario's keys: the loader reports the
+  /// first at its line; code that builds a Scenario can call it too.
+  model::ValidationIssues validate() const;
 };
 
 Scenario load_scenario(const std::string& path, const std::vector<input::Override>& overrides = {});

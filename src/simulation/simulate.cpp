@@ -1,10 +1,12 @@
 #include "simulation/simulate.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 
+#include "io/output_file.hpp"
 #include "simulation/cvode_integrator.hpp"
 
 namespace antservo::simulation {
@@ -91,6 +93,20 @@ class MachineOde : public OdeSystem {
 
 bool stop_requested(const SimulationOptions& o) { return o.stop_request && o.stop_request->load(); }
 
+constexpr long kStepsPerCall = 5000;  ///< CVODE steps between budget and stop checks
+/// Steps allowed by simulated time t (SimulationOptions::max_steps_per_second).
+double step_budget(const SimulationOptions& o, double t) {
+  return static_cast<double>(o.min_step_budget) + o.max_steps_per_second * std::max(0.0, t);
+}
+std::string describe_state(const multibody::MachineSample& s);
+std::string over_budget(const SimulationOptions& o, long steps, const multibody::MachineSample& s) {
+  std::ostringstream os;
+  os << "work budget exceeded at " << describe_state(s) << ": " << steps << " integrator steps, more than " << o.min_step_budget
+     << " + " << o.max_steps_per_second << " per simulated second (scenario key max_steps_per_second); the machine is too stiff "
+     << "for this input or the input drives it to a singular state (the rows up to here are kept)";
+  return os.str();
+}
+
 std::string describe_state(const multibody::MachineSample& s);
 
 std::string interrupted(const multibody::MachineSample& s) {
@@ -106,14 +122,40 @@ std::string describe_state(const multibody::MachineSample& s) {
 
 }  // namespace
 
+model::ValidationIssues SimulationOptions::validate() const {
+  using L = SimulationLimits;
+  model::ValidationIssues out;
+  model::check_range(out, "duration", duration, 0.0, L::kMaxDuration, "duration in s", true);
+  model::check_range(out, "output_interval", output_interval, L::kMinOutputInterval, L::kMaxDuration, "output interval in s");
+  if (out.empty()) {
+    if (output_interval > duration)
+      out.push_back({"output_interval", model::value_text(output_interval) + " s", "an interval at most the duration " + model::value_text(duration) + " s"});
+    else if (duration / output_interval > static_cast<double>(L::kMaxOutputRows))
+      out.push_back({"output_interval", model::value_text(output_interval) + " s",
+                     "at most " + std::to_string(L::kMaxOutputRows) + " output rows (duration / output_interval = " +
+                         model::value_text(duration / output_interval) + ")"});
+  }
+  model::check_range(out, "tolerance", tolerance, 1e-12, 1e-2, "relative tolerance");
+  if (tolerance == 1e-2) out.push_back({"tolerance", model::value_text(tolerance), "a relative tolerance below 1e-2"});
+  if (jacobian_interval < 1 || jacobian_interval > 1000000)
+    out.push_back({"jacobian_interval", std::to_string(jacobian_interval), "a step count in [1, 1000000]"});
+  model::check_range(out, "max_steps_per_second", max_steps_per_second, 1.0, L::kMaxStepsPerSecond, "work budget in steps per simulated second");
+  if (min_step_budget < 1 || min_step_budget > 1000000000)
+    out.push_back({"min_step_budget", std::to_string(min_step_budget), "a step count in [1, 1e9]"});
+  return out;
+}
+
+long SimulationOptions::output_rows() const {
+  return 1 + std::max(1L, static_cast<long>(std::ceil(duration / output_interval - 1e-9)));
+}
+
 SimulationResult simulate(const multibody::AxisMachine& machine, const SimulationOptions& o,
                           const std::function<void(const multibody::MachineSample&)>& on_sample,
                           const std::function<void(double)>& on_progress) {
-  if (!(o.duration > 0.0) || !(o.output_interval > 0.0) || !(o.tolerance > 0.0))
-    throw std::invalid_argument("simulation needs positive duration, output interval and tolerance");
+  model::throw_if_invalid(o.validate(), "SimulationOptions");
   const auto wall0 = std::chrono::steady_clock::now();
   SimulationResult res;
-  const long n_out = static_cast<long>(std::ceil(o.duration / o.output_interval - 1e-9));
+  const long n_out = o.output_rows() - 1;
   auto out_time = [&](long k) { return std::min(o.duration, k * o.output_interval); };
 
   if (o.integrator == Integrator::Cvode) {
@@ -128,6 +170,7 @@ SimulationResult simulate(const multibody::AxisMachine& machine, const Simulatio
     co.max_step = o.output_interval;
     co.jacobian_interval = o.jacobian_interval;
     co.dense_solver = o.dense_solver;
+    co.max_steps_per_call = kStepsPerCall;  // back here every so often: work budget and stop requests
     CvodeIntegrator cv(ode, 0.0, y.data(), co);
     res.stats.events_located = true;
     double t = 0.0;
@@ -145,9 +188,29 @@ SimulationResult simulate(const multibody::AxisMachine& machine, const Simulatio
           goto done;
         }
         if (status == CvodeIntegrator::Status::Reached) break;
+        if (status == CvodeIntegrator::Status::StepLimit) {
+          const long steps = cv.statistics().steps;
+          if (steps > step_budget(o, t)) {
+            ode.load(t, y.data());
+            res.end_time = t;
+            res.stop_reason = over_budget(o, steps, machine.sample(t, y.data()));
+            goto done;
+          }
+          if (stop_requested(o)) {
+            res.end_time = t;
+            res.stop_reason = interrupted(machine.sample(t, y.data()));
+            goto done;
+          }
+          continue;
+        }
         // A contact change, saturation or relief switch: count it; restart the
         // multistep history if asked.
         ++res.stats.root_stops;
+        if (const long steps = cv.statistics().steps; steps > step_budget(o, t)) {
+          res.end_time = t;
+          res.stop_reason = over_budget(o, steps, machine.sample(t, y.data()));
+          goto done;
+        }
         const auto& r = cv.roots_found();
         for (int j = 0; j < n_mesh; ++j) {
           if (r[static_cast<std::size_t>(j)] < 0) {
@@ -188,7 +251,10 @@ SimulationResult simulate(const multibody::AxisMachine& machine, const Simulatio
       integ = std::make_unique<SimTK::CPodesIntegrator>(machine.system(), SimTK::CPodes::BDF, SimTK::CPodes::Newton);
     integ->setAccuracy(o.tolerance);
     integ->setMaximumStepSize(o.output_interval);
+    integ->setInternalStepLimit(static_cast<int>(kStepsPerCall));
+    integ->setReturnEveryInternalStep(false);
     SimTK::TimeStepper ts(machine.system(), *integ);
+    ts.setReportAllSignificantStates(true);
     ts.initialize(s);
     // No event location: count contact changes and saturation entries between samples.
     multibody::MachineSample prev = machine.sample(ts.getState());
@@ -208,7 +274,19 @@ SimulationResult simulate(const multibody::AxisMachine& machine, const Simulatio
     };
     try {
       for (long k = 1; k <= n_out; ++k) {
-        ts.stepTo(out_time(k));
+        // Back here every kStepsPerCall internal steps: work budget and stop requests.
+        bool over = false;
+        while (ts.getTime() < out_time(k)) {
+          ts.stepTo(out_time(k));
+          const long steps = integ->getNumStepsTaken();
+          if (steps > step_budget(o, ts.getTime())) {
+            res.stop_reason = over_budget(o, steps, machine.sample(ts.getState()));
+            over = true;
+            break;
+          }
+          if (stop_requested(o)) break;
+        }
+        if (over) break;
         const multibody::MachineSample now = machine.sample(ts.getState());
         count_events(now);
         on_sample(now);
@@ -219,6 +297,8 @@ SimulationResult simulate(const multibody::AxisMachine& machine, const Simulatio
         }
       }
       res.completed = res.stop_reason.empty();
+    } catch (const io::WriteError&) {
+      throw;  // an output file failed: the caller reports it, not as an integrator failure
     } catch (const std::exception& e) {
       res.stop_reason = std::string("Simbody integrator failed at ") + describe_state(machine.sample(integ->getState())) + ": " + e.what();
     }

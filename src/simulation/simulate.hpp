@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "model/validation.hpp"
 #include "multibody/axis_machine.hpp"
 #include "simulation/cvode_integrator.hpp"
 
@@ -27,6 +28,14 @@ enum class DerivativePath {
 };
 const char* to_string(DerivativePath d);
 DerivativePath parse_derivative_path(const std::string& s);  ///< "direct", "simbody-realize"
+
+/// Bounds of a run, so that any input ends in bounded time and memory.
+struct SimulationLimits {
+  static constexpr double kMaxDuration = 1e6;           ///< s (11.6 days of simulated time)
+  static constexpr double kMinOutputInterval = 1e-6;    ///< s
+  static constexpr long kMaxOutputRows = 1000000;       ///< CSV rows, duration / output_interval (about 400 MB of CSV)
+  static constexpr double kMaxStepsPerSecond = 1e7;     ///< the largest work budget a scenario may ask
+};
 
 struct SimulationOptions {
   double duration = 1.0;         ///< s
@@ -46,6 +55,21 @@ struct SimulationOptions {
   /// When set and true, the run stops after the output row in progress (e.g. set by
   /// a SIGINT handler): not completed, stop_reason "interrupted at t = ...".
   const std::atomic<bool>* stop_request = nullptr;
+  /// Work budget: the run stops (not completed, with the reason) when the
+  /// integrator's steps exceed min_step_budget + max_steps_per_second x the
+  /// simulated time so far. The shipped scenarios take 35 to 375 steps per
+  /// simulated second (the 60 s saturating slew: 22 512); a run far beyond
+  /// 1e5 per second is stiff beyond use (e.g. a contact stiffer than any gear).
+  double max_steps_per_second = 1e5;
+  long min_step_budget = 100000;
+
+  /// Every broken rule (fields as the scenario's keys): duration (0, 1e6] s;
+  /// output_interval [1e-6 s, duration] with at most 1e6 rows; tolerance
+  /// [1e-12, 1e-2); jacobian_interval [1, 1e6]; max_steps_per_second [1, 1e7];
+  /// min_step_budget [1, 1e9].
+  model::ValidationIssues validate() const;
+  /// Rows of output the run writes: the initial row plus ceil(duration / output_interval).
+  long output_rows() const;
 };
 
 struct SimulationStatistics {

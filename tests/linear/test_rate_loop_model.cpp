@@ -2,6 +2,8 @@
 // closed-loop augmentation against the feedback formula built from the open loop.
 #include <gtest/gtest.h>
 
+#include "model/yaml_util.hpp"
+
 #include <cmath>
 #include <complex>
 
@@ -109,7 +111,7 @@ TEST(RateLoopModel, DroppedModesGoToResidualInertiaAndA0) {
   EXPECT_EQ(build_open_loop(ax).states(), 13);
   EXPECT_EQ(build_closed_loop(ax).states(), 15);
   opt.modes = 6;
-  EXPECT_THROW(lump(m, opt), std::invalid_argument);
+  EXPECT_THROW(lump(m, opt), antservo::input::InputError);
 }
 
 TEST(RateLoopModel, ClosedLoopEqualsFeedbackFormulaFromOpenLoop) {

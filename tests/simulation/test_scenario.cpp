@@ -168,13 +168,14 @@ TEST(Scenario, RejectionsNameFileLineKey) {
 TEST(Scenario, CsvTablesForCommandAndWind) {
   const std::string csv = std::string(ANTSERVO_BINARY_DIR) + "/wind-table.csv";
   std::ofstream(csv) << "time_s,torque_axis_Nm\n0,0\n1,28700\n3,-28700\n";
-  const Scenario s = load_scenario(write(kGood + "wind: {kind: table, file: " + csv + "}\n"));
+  // Tables are named relative to the scenario's folder (the scenario is written beside the CSV).
+  const Scenario s = load_scenario(write(kGood + "wind: {kind: table, file: wind-table.csv}\n"));
   const auto in = s.inputs();
   EXPECT_NEAR(in.wind_torque(0.5), 0.5, 1e-12);   // axis N-m / 28 700, linear between rows
   EXPECT_NEAR(in.wind_torque(2.0), 0.0, 1e-12);
   EXPECT_NEAR(in.wind_torque(9.0), -1.0, 1e-12);  // held after the last row
   std::ofstream(csv) << "time_s,value\n0,0\n2,1\n1,3\n";
-  const InputError e = error_of(kGood + "wind: {kind: table, file: " + csv + "}\n");
+  const InputError e = error_of(kGood + "wind: {kind: table, file: wind-table.csv}\n");
   EXPECT_EQ(e.file(), csv);
   EXPECT_EQ(e.line(), 4);
   EXPECT_NE(std::string(e.what()).find("times must increase"), std::string::npos) << e.what();
