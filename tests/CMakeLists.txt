@@ -8,10 +8,13 @@ add_executable(antservo_tests
   analysis/test_frequency_response.cpp
   report/test_json_writer.cpp
   cli/test_cli.cpp
+  cli/test_cli_input_safety.cpp
+  io/test_io.cpp
   hydraulics/test_fluid_power.cpp
   drivetrain/test_gear_mesh.cpp
 )
 target_link_libraries(antservo_tests PRIVATE antservo_linear antservo_physics GTest::gtest)
+target_include_directories(antservo_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(antservo_tests PRIVATE
   ANTSERVO_EXE="$<TARGET_FILE:antservo>"
   ANTSERVO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

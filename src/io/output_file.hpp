@@ -3,9 +3,11 @@
 // stream state checked at each step, so a full disk, a path that is a directory or
 // a missing folder is an error naming the path and the reason, never a silent
 // truncation. Standard output is checked at the end of every command (check_stdout).
-#include <fstream>
+#include <ostream>
 #include <stdexcept>
+#include <streambuf>
 #include <string>
+#include <vector>
 
 namespace antservo::io {
 
@@ -19,9 +21,31 @@ class WriteError : public std::runtime_error {
   std::string path_;
 };
 
-/// An output file written through a std::ofstream. The constructor opens it (or
-/// throws WriteError); flush() and close() throw WriteError when any write so far
-/// failed. The destructor closes without checking: call close() to know.
+/// A buffered stream buffer on a file descriptor that keeps the errno of its first
+/// failed write(2), so the message says why (ENOSPC, EIO, EPIPE), not just that.
+class CheckedFileBuffer : public std::streambuf {
+ public:
+  explicit CheckedFileBuffer(int fd);
+  ~CheckedFileBuffer() override;
+  int error() const { return error_; }  ///< 0 while every write succeeded
+  /// Writes out the buffer and closes the descriptor; false on any failure.
+  bool close();
+
+ protected:
+  int_type overflow(int_type c) override;
+  int sync() override;
+  std::streamsize xsputn(const char* s, std::streamsize n) override;
+
+ private:
+  bool drain();
+  int fd_;
+  int error_ = 0;
+  std::vector<char> buffer_;
+};
+
+/// An output file. The constructor opens it (or throws WriteError); flush() and
+/// close() throw WriteError when any write so far failed, with the system's
+/// reason. The destructor closes without checking: call close() to know.
 class OutputFile {
  public:
   explicit OutputFile(std::string path);
@@ -46,7 +70,8 @@ class OutputFile {
  private:
   [[noreturn]] void fail(const char* during);
   std::string path_;
-  std::ofstream out_;
+  CheckedFileBuffer buffer_;
+  std::ostream out_;
   bool closed_ = false;
 };
 

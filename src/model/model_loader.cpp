@@ -92,7 +92,9 @@ void read_rate_loop(const Document& doc, AxisModel& m) {
   const double k = doc.number(kn, path + ".K_r");
   const double w = doc.number(wn, path + ".K_r_at_omega_m");
   if (k < 0.0) doc.fail(path + ".K_r", kn, "expected a non-negative gain in 1/s^2, got " + kn.Scalar());
-  if (!(w > 0.0)) doc.fail(path + ".K_r_at_omega_m", wn, "expected a positive frequency in rad/s, got " + wn.Scalar());
+  if (!(w >= ModelLimits::kFrequencyMin && w <= ModelLimits::kFrequencyMax))
+    doc.fail(path + ".K_r_at_omega_m", wn, "expected a frequency in rad/s within [" + value_text(ModelLimits::kFrequencyMin) + ", " +
+                                               value_text(ModelLimits::kFrequencyMax) + "], got " + wn.Scalar());
   m.rate_loop.gain_over_omega_m2 = k / (w * w);
 }
 

@@ -1,6 +1,7 @@
 #include "model/yaml_util.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <sstream>
 
@@ -228,6 +229,10 @@ double Document::number(const YAML::Node& node, const std::string& path) const {
   try {
     v = node.as<double>();
   } catch (const YAML::Exception&) {
+    char* end = nullptr;
+    const double big = std::strtod(node.Scalar().c_str(), &end);
+    if (end && *end == '\0' && end != node.Scalar().c_str() && !std::isfinite(big))
+      fail(path, node, "expected a finite number, got " + describe(node) + " (beyond the range of a double, 1.8e308)");
     fail(path, node, "expected a number, got " + describe(node));
   }
   if (!std::isfinite(v)) fail(path, node, "expected a finite number, got " + describe(node));

@@ -1,0 +1,232 @@
+// The command line against hostile and careless input (issue: input safety): no
+// shell or path escape from input files, no silent wrong result, every write
+// checked, every count bounded; each case exits with a clear message naming the
+// file, the key or the option, and writes nothing it should not.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <string>
+
+#include "cli/cli_helpers.hpp"
+
+namespace {
+
+// A short scenario in the scratch folder (runs in about 0.05 s).
+const std::string kScenario =
+    "name: safety\n"
+    "model: dsn70m-elevation\n"
+    "units: {angle: deg, rate: deg/s, torque: N-m, pressure: psi, time: s}\n"
+    "command: {kind: step, time: 0.01, value: 0.002}\n"
+    "duration: 0.05\n"
+    "output_interval: 0.01\n";
+
+std::string replace(std::string s, const std::string& from, const std::string& to) {
+  const auto at = s.find(from);
+  if (at != std::string::npos) s.replace(at, from.size(), to);
+  return s;
+}
+bool exists(const std::string& p) {
+  struct stat st {};
+  return ::stat(p.c_str(), &st) == 0;
+}
+std::string read(const std::string& p) {
+  std::ifstream in(p);
+  return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
+}  // namespace
+
+TEST(CliSafety, PlotScriptInjectionCreatesNoFile) {
+  const std::string marker = tmp_dir() + "/injected-by-name";
+  const std::string out = tmp_dir() + "/inject-out";
+  // From the scenario file alone (simulate always plots), and from --set.
+  const std::string sc = write_file("inject.yaml", replace(kScenario, "name: safety", "name: \"a\\n!touch " + marker + "\\n\""));
+  CliRun r = run("simulate " + sc + " --out " + out);
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_TRUE(contains(r.out, "key 'name': the value has a control character (0x0a)")) << r.out;
+  const std::string good = write_file("inject-good.yaml", kScenario);
+  r = run("simulate " + good + " --out " + out + " --set 'name=\"a\\n!touch " + marker + "\\n\"'");
+  EXPECT_EQ(r.code, 3) << r.out;
+  // An --out or --plot path with a newline is refused before anything is written.
+  r = run("simulate " + good + " --out \"$(printf 'x\\n!touch " + marker + "')\"");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_TRUE(contains(r.out, "--out: the path has a control character")) << r.out;
+  r = run("freqresp dsn70m-elevation --loop closed --plot \"$(printf 'x\\n!touch " + marker + "\\n.svg')\"");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_FALSE(exists(marker));
+}
+
+TEST(CliSafety, DefaultOutputFolderIsOneComponentUnderOut) {
+  const std::string sc = write_file("traverse.yaml", kScenario);
+  for (const char* name : {"../../../../tmp/antservo-escaped", "a/b", "..", ".", "-x"}) {
+    const CliRun r = run("simulate " + sc + " --set 'name=" + std::string(name) + "'");
+    EXPECT_EQ(r.code, 3) << name << r.out;
+    EXPECT_TRUE(contains(r.out, "key 'name'")) << r.out;
+  }
+  EXPECT_FALSE(exists("/tmp/antservo-escaped"));
+}
+
+TEST(CliSafety, TablesStayInTheScenarioFolderAndAreNotEchoed) {
+  for (const char* file : {"/etc/passwd", "../elsewhere.csv", "sub/../../x.csv", "data.txt"}) {
+    const std::string sc = write_file("table.yaml", kScenario + "wind: {kind: table, file: " + std::string(file) + "}\n");
+    const CliRun r = run("simulate " + sc + " --out " + tmp_dir() + "/table-out");
+    EXPECT_EQ(r.code, 3) << file << r.out;
+    EXPECT_TRUE(contains(r.out, "key 'wind.file'")) << r.out;
+    EXPECT_FALSE(contains(r.out, "root:")) << r.out;
+  }
+  // A bad row names the file and line but does not print the line's content.
+  write_file("secret.csv", "time_s,value\n0,0\nSECRET-TEXT\n");
+  const std::string sc = write_file("table2.yaml", kScenario + "wind: {kind: table, file: secret.csv}\n");
+  const CliRun r = run("simulate " + sc + " --out " + tmp_dir() + "/table-out");
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_TRUE(contains(r.out, "secret.csv:3:")) << r.out;
+  EXPECT_FALSE(contains(r.out, "SECRET-TEXT")) << r.out;
+  // A position table's row errors point at the table's line, not line 1.
+  write_file("pos.csv", "time_s,deg\n0,0\n1,x\n");
+  const std::string ps = write_file("pos.yaml", replace(kScenario, "command: {kind: step, time: 0.01, value: 0.002}",
+                                                       "machine: {position_gain: 1.0}\ncommand: {kind: table, position: true, file: pos.csv}"));
+  const CliRun p = run("simulate " + ps + " --out " + tmp_dir() + "/table-out");
+  EXPECT_EQ(p.code, 3) << p.out;
+  EXPECT_TRUE(contains(p.out, "pos.csv:3:")) << p.out;
+}
+
+TEST(CliSafety, InputsMustBeRegularFiles) {
+  const std::string fifo = tmp_dir() + "/model-fifo";
+  ::mkfifo(fifo.c_str(), 0644);
+  // `timeout` turns a hang into a failure of this test rather than of the suite.
+  for (const std::string& path : {fifo, std::string("/dev/zero"), std::string("/dev/urandom"), tmp_dir()}) {
+    const CliRun r = run("linear " + path);
+    EXPECT_EQ(r.code, 3) << path << r.out;
+    EXPECT_TRUE(contains(r.out, path + ": cannot read the model file: it is ")) << r.out;
+    const CliRun s = run("simulate " + path);
+    EXPECT_EQ(s.code, 3) << path << s.out;
+  }
+}
+
+TEST(CliSafety, DuplicateKeysNameBothLines) {
+  const std::string m = write_file("dup-model.yaml", read(std::string(ANTSERVO_SOURCE_DIR) + "/models/dsn64m-azimuth.yaml") + "J_B: 5\n");
+  CliRun r = run("linear " + m);
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_TRUE(contains(r.out, "key 'J_B': duplicate key: also given at line")) << r.out;
+  const std::string sc = write_file("dup.yaml", kScenario + "machine: {backlash: false, backlash: true}\n");
+  r = run("simulate " + sc);
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_TRUE(contains(r.out, "dup.yaml:7: key 'machine.backlash': duplicate key: also given at line 7")) << r.out;
+}
+
+TEST(CliSafety, EveryWriteIsChecked) {
+  // Standard output on a full device: exit 1 naming it, for every command that prints.
+  for (const char* c : {"linear dsn70m-elevation", "freqresp dsn70m-elevation --loop closed", "validate",
+                        "diagram dsn70m-elevation", "linear dsn70m-elevation --format json"}) {
+    const CliRun r = run(std::string(c) + " >/dev/full");
+    EXPECT_EQ(r.code, 1) << c << r.out;
+    EXPECT_TRUE(contains(r.out, "cannot write standard output")) << c << r.out;
+  }
+  const std::string sc = write_file("writes.yaml", kScenario);
+  // summary.json is a directory: exit 1, and the run never says "completed" or "written".
+  const std::string out = tmp_dir() + "/writes-out";
+  ::mkdir(out.c_str(), 0755);
+  ::mkdir((out + "/summary.json").c_str(), 0755);
+  CliRun r = run("simulate " + sc + " --out " + out);
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_TRUE(contains(r.out, "cannot write " + out + "/summary.json: it is a directory")) << r.out;
+  EXPECT_FALSE(contains(r.stdout_text, "completed")) << r.out;
+  EXPECT_FALSE(contains(r.stdout_text, "written")) << r.out;
+  // A full disk under the CSV (a link to /dev/full fails every write with ENOSPC).
+  const std::string full = tmp_dir() + "/full-out";
+  ::mkdir(full.c_str(), 0755);
+  ASSERT_EQ(::symlink("/dev/full", (full + "/timeseries.csv").c_str()), 0);
+  r = run("simulate " + sc + " --out " + full);
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_TRUE(contains(r.out, "timeseries.csv: No space left on device")) << r.out;
+  EXPECT_FALSE(contains(r.stdout_text, "completed")) << r.out;
+  // The output folder cannot be made: a file stands in the way.
+  r = run("simulate " + sc + " --out " + sc + "/sub");
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_TRUE(contains(r.out, "exists and is not a folder")) << r.out;
+  // A plot into a missing folder: exit 1 with the path, nothing dumped to the terminal.
+  r = run("freqresp dsn70m-elevation --loop closed --format json --plot " + tmp_dir() + "/missing/bode.svg");
+  EXPECT_EQ(r.code, 1) << r.out.substr(0, 300);
+  EXPECT_FALSE(contains(r.out, "<svg")) << r.out.substr(0, 300);
+}
+
+TEST(CliSafety, CountsAreRangeCheckedNeverWrapped) {
+  // 2^32 + 1 wraps to 1 in 32 bits.
+  CliRun r = run("linear dsn70m-elevation --modes 4294967297");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_TRUE(contains(r.out, "--modes expects an integer from 1 to 40, got '4294967297'")) << r.out;
+  r = run("freqresp dsn70m-elevation --loop closed --omega 1:10:4294967298");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_TRUE(contains(r.out, "--omega COUNT expects an integer from 2 to 1000000")) << r.out;
+  r = run("freqresp dsn70m-elevation --loop closed --omega 1:inf:10");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_EQ(r.stdout_text, "");  // nothing printed before the error
+  const std::string sc = write_file("counts.yaml", kScenario);
+  r = run("sweep " + sc + " --vary damping=0:0.1:99999999999");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_TRUE(contains(r.out, "--vary COUNT expects an integer from 2 to 1000")) << r.out;
+  r = run("sweep " + sc + " --vary damping=0:0.1:2 --vary duration=1:2:2");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_TRUE(contains(r.out, "--vary given 2 times")) << r.out;
+  r = run("simulate " + sc + " --set modes=4294967297");
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_TRUE(contains(r.out, "key 'modes'")) << r.out;
+}
+
+TEST(CliSafety, NoSilentWrongResults) {
+  const std::string sc = write_file("silent.yaml", kScenario);
+  struct Case {
+    std::string set, key;
+  };
+  for (const Case& c : std::vector<Case>{{"duration=1e30", "duration"},
+                                         {"duration=1e15", "duration"},
+                                         {"output_interval=1e9", "output_interval"},
+                                         {"output_interval=1e-7", "output_interval"},
+                                         {"machine.contact_damping_ratio=9.2e18", "machine.contact_damping_ratio"},
+                                         {"machine.rate_limit=-1", "machine.rate_limit"},
+                                         {"command.value=1e300", "command.value"},
+                                         {"drive.bulk_modulus=1e-3", "drive.bulk_modulus"},
+                                         {"tolerance=0.5", "tolerance"}}) {
+    const CliRun r = run("simulate " + sc + " --out " + tmp_dir() + "/silent-out --set " + c.set);
+    EXPECT_EQ(r.code, 3) << c.set << r.out;
+    EXPECT_TRUE(contains(r.out, "key '" + c.key + "'")) << c.set << r.out;
+    EXPECT_FALSE(contains(r.stdout_text, "completed")) << r.out;
+  }
+  // 1e6 s with 1e-3 s rows would be 1e9 rows: refused naming the limit.
+  const CliRun rows = run("simulate " + sc + " --set duration=1e6 --set output_interval=1e-3");
+  EXPECT_EQ(rows.code, 3) << rows.out;
+  EXPECT_TRUE(contains(rows.out, "at most 1000000 output rows")) << rows.out;
+}
+
+TEST(CliSafety, ModelValuesOutOfRangeAreClearInputErrors) {
+  // Each used to fail later (exit 1, no key) or hang; now exit 3 naming the key.
+  struct Case {
+    std::string command, key;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"linear dsn70m-elevation --set rate_loop.K_r_at_omega_m=1.8e308", "rate_loop.K_r_at_omega_m"},
+           {"linear dsn70m-elevation --set rate_loop.K_r_at_omega_m=1.7e308", "rate_loop.K_r_at_omega_m"},
+           {"linear dsn70m-elevation --set omega_G=1.8e308", "omega_G"},
+           {"linear dsn70m-elevation --set omega_m=1.8e308", "omega_m"},
+           {"linear dsn70m-elevation --set J_B=1e308", "J_B"},
+           {"linear dsn70m-elevation --set rate_loop.K_r=0", "rate_loop.K_r"},
+           {"freqresp dsn70m-elevation --loop closed --set 'mode_frequencies=[1e155,17.693,20.276,21.834,25.629]'", "mode_frequencies[0]"},
+           {"freqresp dsn70m-elevation --loop closed --set 'mode_frequencies=[1e308,17.693,20.276,21.834,25.629]'", "mode_frequencies[0]"},
+           {"linear dsn70m-elevation --set \"name=$(printf 'caf\\351')\"", "name"},
+       }) {
+    const CliRun r = run(c.command);
+    EXPECT_EQ(r.code, 3) << c.command << r.out;
+    EXPECT_TRUE(contains(r.out, "key '" + c.key + "'")) << c.command << r.out;
+  }
+}
+
+TEST(CliSafety, SweepPlotWithAnEmptyColumnIsWritten) {
+  // No run opens the backlash, so the first-opening column is all NaN: the plot is
+  // still written (that panel's legend says "no data") and the sweep exits 0.
+  const std::string sc = write_file("sweep-nan.yaml", kScenario);
+  const std::string out = tmp_dir() + "/sweep-nan";
+  const CliRun r = run("sweep " + sc + " --vary damping=0:0.003:2 --out " + out);
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(contains(read(out + "/sweep.svg"), "first backlash opening (no data)")) << r.out;
+}
