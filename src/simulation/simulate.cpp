@@ -225,6 +225,11 @@ SimulationResult simulate(const multibody::AxisMachine& machine, const Simulatio
       }
       on_sample(machine.sample(t, y.data()));
       if (on_progress) on_progress(t / o.duration);
+      if (const long steps = cv.statistics().steps; steps > step_budget(o, t) && k < n_out) {
+        res.end_time = t;
+        res.stop_reason = over_budget(o, steps, machine.sample(t, y.data()));
+        goto done;
+      }
       if (stop_requested(o) && k < n_out) {
         res.end_time = t;
         res.stop_reason = interrupted(machine.sample(t, y.data()));

@@ -1,0 +1,161 @@
+// Options structs validate themselves: the constructors and analyses a library
+// caller uses reject what the loaders reject, as InputError naming the field, its
+// value and the rule; and every run has a work budget.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "hydraulics/calibration.hpp"
+#include "model/model_loader.hpp"
+#include "multibody/axis_machine.hpp"
+#include "simulation/scenario.hpp"
+#include "simulation/simulate.hpp"
+
+using namespace antservo;
+using input::InputError;
+
+namespace {
+multibody::MachineParameters params_with(const multibody::MachineOptions& o) {
+  return multibody::machine_parameters(model::load_model("dsn70m-azimuth"), {}, hydraulics::DriveDesign{}, o);
+}
+template <typename F>
+InputError error_of(F f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no InputError";
+  return InputError("", 0, "", "");
+}
+}  // namespace
+
+TEST(InputLimits, MachineConstructorRejectsWhatTheLoaderRejects) {
+  multibody::MachineOptions o;
+  o.rate_limit = -1.0;
+  InputError e = error_of([&] { multibody::AxisMachine m(params_with(o), {}); });
+  EXPECT_EQ(e.file(), "MachineOptions");
+  EXPECT_EQ(e.key(), "rate_limit");
+  EXPECT_NE(std::string(e.what()).find("got -1"), std::string::npos) << e.what();
+  // A countertorque pressure 60 times the supply: the struct alone allows up to
+  // 1e8 Pa, the machine checks it against its drive's supply.
+  o = {};
+  o.countertorque_pressure = 60.0 * hydraulics::DriveDesign{}.P_S;
+  e = error_of([&] { multibody::AxisMachine m(params_with(o), {}); });
+  EXPECT_EQ(e.key(), "countertorque_pressure");
+  o = {};
+  o.countertorque_pressure = 5.0 * hydraulics::DriveDesign{}.P_S;  // 7.9e7 Pa: within the struct's range
+  o.countertorque_displacement = 1.7e-6;
+  e = error_of([&] { multibody::AxisMachine m(params_with(o), {}); });
+  EXPECT_NE(std::string(e.what()).find("at most the supply pressure"), std::string::npos) << e.what();
+  o = {};
+  o.backlash = true;  // without a clearance
+  EXPECT_EQ(error_of([&] { multibody::AxisMachine m(params_with(o), {}); }).key(), "clearance_motor_rad");
+  o = {};
+  o.contact_damping_ratio = 9.2e18;  // ground inside the first output interval for 20 minutes
+  EXPECT_EQ(error_of([&] { multibody::AxisMachine m(params_with(o), {}); }).key(), "contact_damping_ratio");
+  o = {};
+  o.control_motor_mesh = true;
+  o.control_motor_stiffness = 500.0;
+  o.control_motor_inertia_fraction = 1.5;
+  EXPECT_EQ(error_of([&] { multibody::AxisMachine m(params_with(o), {}); }).key(), "control_motor_mesh.inertia_fraction");
+}
+
+TEST(InputLimits, DriveDesignValidatesInCalibrate) {
+  const model::AxisModel m = model::load_model("dsn70m-azimuth");
+  struct Case {
+    void (*set)(hydraulics::DriveDesign&);
+    const char* key;
+  };
+  const Case cases[] = {
+      {[](hydraulics::DriveDesign& d) { d.P_S = -1.0; }, "supply_pressure"},
+      {[](hydraulics::DriveDesign& d) { d.P_R = d.P_S; }, "supply_pressure"},
+      {[](hydraulics::DriveDesign& d) { d.bulk_modulus = 1e300; }, "bulk_modulus"},
+      {[](hydraulics::DriveDesign& d) { d.displacement = std::nan(""); }, "displacement"},
+      {[](hydraulics::DriveDesign& d) { d.operating_motor_rate = 2.0 * d.max_motor_rate; }, "operating_rate"},
+      {[](hydraulics::DriveDesign& d) { d.relief_pressure = 1.0; }, "relief_pressure"},
+  };
+  for (const auto& c : cases) {
+    hydraulics::DriveDesign d;
+    c.set(d);
+    ASSERT_FALSE(d.validate().empty()) << c.key;
+    const InputError e = error_of([&] { hydraulics::calibrate(m.J_m, m.omega_m, m.D_over_C, d); });
+    EXPECT_EQ(e.key(), c.key) << e.what();
+    EXPECT_EQ(e.file(), "DriveDesign");
+  }
+  EXPECT_TRUE(hydraulics::DriveDesign{}.validate().empty());
+}
+
+TEST(InputLimits, SimulationOptionsBoundTimeAndRows) {
+  const multibody::AxisMachine machine(params_with({}), {});
+  struct Case {
+    double duration, interval;
+    const char* key;
+  };
+  for (const Case& c : {Case{1e30, 0.01, "duration"}, Case{1e15, 1e9, "duration"}, Case{1.0, 1e9, "output_interval"},
+                        Case{1e6, 1e-3, "output_interval"}, Case{1.0, 0.0, "output_interval"}, Case{std::nan(""), 0.01, "duration"}}) {
+    simulation::SimulationOptions so;
+    so.duration = c.duration;
+    so.output_interval = c.interval;
+    const InputError e = error_of([&] { simulation::simulate(machine, so, [](const multibody::MachineSample&) {}); });
+    EXPECT_EQ(e.key(), c.key) << e.what();
+  }
+  simulation::SimulationOptions so;
+  so.duration = 1.0;
+  so.output_interval = 0.3;  // 4 rows after the first: ceil(1/0.3)
+  EXPECT_EQ(so.output_rows(), 5);
+  so.output_interval = 1.0;
+  EXPECT_EQ(so.output_rows(), 2);
+}
+
+TEST(InputLimits, AWorkBudgetStopsARunOnEveryIntegrator) {
+  multibody::MachineInputs in;
+  in.rate_command = [](double t) { return t < 0.1 ? 0.0 : 2.0; };
+  const multibody::AxisMachine machine(params_with({}), in);
+  for (auto integ : {simulation::Integrator::Cvode, simulation::Integrator::SimbodyRKM}) {
+    simulation::SimulationOptions so;
+    so.duration = 5.0;
+    so.output_interval = 0.01;
+    so.integrator = integ;
+    // The full run takes about 2000 CVODE steps; allow 100 + 10 per simulated second.
+    so.min_step_budget = 100;
+    so.max_steps_per_second = 10.0;
+    long rows = 0;
+    const auto res = simulation::simulate(machine, so, [&](const multibody::MachineSample&) { ++rows; });
+    EXPECT_FALSE(res.completed) << simulation::to_string(integ);
+    EXPECT_NE(res.stop_reason.find("work budget exceeded at t = "), std::string::npos) << res.stop_reason;
+    EXPECT_NE(res.stop_reason.find("more than 100 + 10 per simulated second"), std::string::npos) << res.stop_reason;
+    EXPECT_GT(res.stats.steps, 100 + 10 * res.end_time);
+    EXPECT_LT(res.end_time, 5.0);
+    EXPECT_GE(rows, 1);  // what it computed is kept
+    // It stops within one output row (or one check of 5000 steps) of the budget.
+    EXPECT_LT(res.stats.steps, 100 + 10 * res.end_time + 5000) << simulation::to_string(integ);
+  }
+}
+
+TEST(InputLimits, ProfilesAndScenariosBuiltInCode) {
+  simulation::Profile p;
+  p.kind = simulation::Profile::Kind::Sine;
+  p.amplitude = 1.0;
+  p.frequency = 0.0;
+  auto issues = p.validate("wind", {1e10, "N-m"});
+  ASSERT_EQ(issues.size(), 1u);
+  EXPECT_EQ(issues[0].field, "wind.frequency");
+  p.kind = simulation::Profile::Kind::Table;
+  p.t = {0.0, 2.0, 1.0};
+  p.v = {0.0, 1.0, 2.0};
+  issues = p.validate("command", {10.0, "deg/s"});
+  ASSERT_FALSE(issues.empty());
+  EXPECT_EQ(issues[0].field, "command.file");
+  p.kind = simulation::Profile::Kind::Constant;
+  p.value = 11.0;  // deg/s: beyond any axis
+  EXPECT_EQ(p.validate("command", {10.0, "deg/s"}).size(), 1u);
+  simulation::Scenario s = simulation::load_scenario(std::string(ANTSERVO_SOURCE_DIR) + "/config/scenarios/linear-rate-step-70m-elevation.yaml");
+  EXPECT_TRUE(s.validate().empty());
+  s.name = "../x";
+  s.simulation.duration = -1.0;
+  issues = s.validate();
+  ASSERT_EQ(issues.size(), 2u);
+  EXPECT_EQ(issues[0].field, "name");
+  EXPECT_EQ(issues[1].field, "duration");
+}
