@@ -10,6 +10,24 @@ endif()
 
 option(ANTSERVO_BUILD_TESTS "Build the GoogleTest suite and validation" ON)
 option(ANTSERVO_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(ANTSERVO_BUILD_FUZZERS "Build the libFuzzer targets of fuzz/ (needs clang; see scripts/fuzz.sh)" OFF)
+# Sanitizers for the whole build, e.g. -DANTSERVO_SANITIZE=address,undefined
+# (.ci/run runs the suite under it). UBSan gets float-cast-overflow as well, and
+# every report is fatal, so a sanitizer finding fails the test that hit it.
+set(ANTSERVO_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list (empty: none)")
+if(ANTSERVO_SANITIZE)
+  set(_san "-fsanitize=${ANTSERVO_SANITIZE}")
+  if(ANTSERVO_SANITIZE MATCHES "undefined")
+    string(APPEND _san ",float-cast-overflow")
+  endif()
+  add_compile_options(${_san} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(${_san} -fno-sanitize-recover=all)
+  message(STATUS "antservo: sanitizers ${_san}")
+endif()
+if(ANTSERVO_BUILD_FUZZERS)
+  # Coverage instrumentation everywhere; the fuzz targets link libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
@@ -44,6 +62,7 @@ if(ANTSERVO_BUILD_TESTS)
   add_subdirectory(tests)
   add_subdirectory(validation)
 endif()
+add_subdirectory(fuzz)
 
 if(ANTSERVO_BUILD_BENCH)
   find_package(benchmark QUIET)

@@ -9,6 +9,8 @@ pkgs=(
   gnuplot-nox
   libsimbody-dev libsundials-dev
 )
+# The fuzzing build (scripts/fuzz.sh): clang and libFuzzer.
+if [ "${ANTSERVO_FUZZ_DEPS:-0}" = 1 ]; then pkgs+=(clang-14 libfuzzer-14-dev); fi
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -69,9 +69,12 @@ target_link_libraries(antservo_nonlinear PUBLIC antservo_physics antservo_linear
 # every translation unit that includes Simbody headers is compiled without it.
 target_compile_options(antservo_nonlinear PUBLIC -UNDEBUG)
 
+# Command-line parsing shared by the commands (and the fuzz targets of fuzz/).
+add_library(antservo_cli STATIC cli/arguments.cpp)
+target_link_libraries(antservo_cli PUBLIC antservo_linear antservo_nonlinear)
+
 add_executable(antservo
   cli/main.cpp
-  cli/arguments.cpp
   cli/command_linear.cpp
   cli/command_freqresp.cpp
   cli/command_diagram.cpp
@@ -81,4 +84,4 @@ add_executable(antservo
   cli/command_assumptions.cpp
   cli/command_sweep.cpp
 )
-target_link_libraries(antservo PRIVATE antservo_linear antservo_nonlinear)
+target_link_libraries(antservo PRIVATE antservo_cli antservo_linear antservo_nonlinear)

@@ -227,7 +227,11 @@ Profile read_profile(const Document& doc, const YAML::Node& n, const std::string
 }  // namespace
 
 Scenario load_scenario(const std::string& path, const std::vector<input::Override>& overrides) {
-  Document doc = Document::from_file(path, overrides);
+  return parse_scenario(io::read_input_file(path, "scenario file"), path, overrides);
+}
+
+Scenario parse_scenario(const std::string& text, const std::string& path, const std::vector<input::Override>& overrides) {
+  Document doc(text, path, overrides);
   const YAML::Node& root = doc.root();
   doc.reject_unknown_keys(root, "", {"name", "model", "modes", "damping", "units", "machine", "drive", "command",
                                      "wind", "duration", "output_interval", "tolerance", "integrator", "derivative",

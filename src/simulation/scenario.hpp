@@ -62,7 +62,13 @@ struct Scenario {
   model::ValidationIssues validate() const;
 };
 
+/// Reads a scenario file (a regular file of bounded size, io::read_input_file) and
+/// parses it with parse_scenario. Every rejection is an InputError naming the file,
+/// the line and the key.
 Scenario load_scenario(const std::string& path, const std::vector<input::Override>& overrides = {});
+/// A scenario from its text; `path` names it in messages and its folder is where
+/// the model and table files it names are looked for.
+Scenario parse_scenario(const std::string& text, const std::string& path, const std::vector<input::Override>& overrides = {});
 
 /// The machine of a scenario (the drive calibrated to its model); a drive that
 /// cannot be calibrated is an InputError naming the scenario file and key 'drive'.

@@ -1,0 +1,18 @@
+# Scenario for antservo simulate. Units (checked by the loader): angles deg and
+# rates deg/s at the axis, torque N-m at the axis, pressure psi, time s; the
+# machine's clearance is in motor-shaft rad, displacements in m^3/rad.
+# The drive is calibrated to the model's omega_m and D/C (src/hydraulics/calibration.hpp);
+# its physical numbers and their sources are in README ("Nonlinear machine").
+name: linear-rate-step-70m-elevation
+model: ../../models/dsn70m-elevation.yaml
+units: {angle: deg, rate: deg/s, torque: N-m, pressure: psi, time: s}
+machine:
+  orifice: sqrt                  # the real valve, not the report's linearization
+  backlash: true
+  clearance_motor_rad: 0.02
+  countertorque_pressure: 1000
+  countertorque_displacement: 1.7e-6
+# 0.002 deg/s: a small step that keeps the valve far from its limit and every mesh preloaded
+command: {kind: step, time: 0.5, value: 0.002}
+duration: 8
+output_interval: 0.005
