@@ -49,7 +49,11 @@ target_include_directories(antservo_cvode PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 set_target_properties(antservo_cvode PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 target_link_libraries(antservo_cvode PRIVATE Eigen3::Eigen
   ${SUNDIALS_CVODE_A} ${SUNDIALS_SUNLINSOLDENSE_A} ${SUNDIALS_SUNMATDENSE_A} ${SUNDIALS_NVECSERIAL_A})
-target_link_options(antservo_cvode PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)
+target_link_options(antservo_cvode PRIVATE -Wl,--exclude-libs,ALL)
+if(NOT ANTSERVO_SANITIZE AND NOT ANTSERVO_BUILD_FUZZERS)
+  # (clang leaves the sanitizer runtime out of shared libraries: its symbols come from the executable)
+  target_link_options(antservo_cvode PRIVATE -Wl,--no-undefined)
+endif()
 
 # The nonlinear machine: Simbody bodies and force elements over the physics
 # above, integrated by CVODE (isolated in antservo_cvode) or Simbody's integrators.

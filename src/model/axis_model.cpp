@@ -15,6 +15,11 @@ std::vector<ValidationIssue> AxisModel::validate() const {
   auto frequency = [&](const std::string& f, double v) { check_range(out, f, v, L::kFrequencyMin, L::kFrequencyMax, "frequency in rad/s"); };
   inertia("J_B", J_B);
   inertia("J_m", J_m);
+  auto to_motor = [&](const std::string& f, double v) {
+    if (std::isfinite(v) && std::isfinite(J_m) && J_m > 0.0)
+      check_range(out, f, v / J_m, L::kToMotorMin, L::kToMotorMax, "ratio " + f + "/J_m");
+  };
+  to_motor("J_B", J_B);
   frequency("omega_G", omega_G);
   frequency("omega_m", omega_m);
   check_range(out, "D_over_C", D_over_C, 0.0, L::kDOverCMax, "damping rate in 1/s");
@@ -27,7 +32,7 @@ std::vector<ValidationIssue> AxisModel::validate() const {
   double sum_a = 0.0;
   for (std::size_t i = 0; i < modes.size(); ++i) {
     const std::string idx = "[" + std::to_string(i) + "]";
-    check_range(out, "inertia_ratios" + idx, modes[i].inertia_ratio, 0.0, L::kInertiaRatioMax, "inertia ratio J_i/J_B", true);
+    check_range(out, "inertia_ratios" + idx, modes[i].inertia_ratio, L::kInertiaRatioMin, L::kInertiaRatioMax, "inertia ratio J_i/J_B");
     frequency("mode_frequencies" + idx, modes[i].frequency);
     check_range(out, "a" + idx, modes[i].a, -L::kWeightMax, L::kWeightMax, "autocollimator weight");
     sum_a += modes[i].a;
@@ -41,6 +46,8 @@ std::vector<ValidationIssue> AxisModel::validate() const {
   if (alidade) {
     inertia("J_A1", alidade->J_A1);
     inertia("J_A2", alidade->J_A2);
+    to_motor("J_A1", alidade->J_A1);
+    to_motor("J_A2", alidade->J_A2);
     frequency("omega_A1", alidade->omega_A1);
     frequency("omega_A2", alidade->omega_A2);
   }

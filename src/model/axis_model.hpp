@@ -54,17 +54,21 @@ struct RateLoop {
 constexpr int kMaxModes = 40;
 
 /// Physical ranges of AxisModel::validate(), SI at the motor shaft. The 64-m and
-/// 70-m axes of Table 5 have inertias of 0.02 to 1 kg m^2 and frequencies of 1 to
-/// 100 rad/s; the bounds leave about three decades either side, so that any real
-/// axis fits and overflow (an inertia of 1e308, a frequency of 1e155) cannot.
+/// 70-m axes of Table 5 have inertias of 0.02 to 1.4 kg m^2 (J_B/J_m 0.13 to 0.27,
+/// J_A1/J_m 0.022, J_i/J_B 0.012 to 1.2) and frequencies of 1 to 100 rad/s; the
+/// bounds leave two to three decades either side, so that any real axis fits while
+/// overflow (an inertia of 1e308, a frequency of 1e155) and combinations too
+/// disparate for the analysis in double precision cannot occur (fuzzing found
+/// J_B/J_m = 1.5e4 making the zeros computation see a zero transfer function).
 struct ModelLimits {
-  static constexpr double kInertiaMin = 1e-6, kInertiaMax = 1e6;        ///< kg m^2
-  static constexpr double kFrequencyMin = 1e-3, kFrequencyMax = 1e5;    ///< rad/s (structure, gear, hydraulics, loop corners)
-  static constexpr double kDOverCMax = 1e4;                             ///< 1/s
+  static constexpr double kInertiaMin = 1e-4, kInertiaMax = 1e3;        ///< kg m^2
+  static constexpr double kToMotorMin = 1e-3, kToMotorMax = 1e3;        ///< J_B/J_m, J_A1/J_m, J_A2/J_m
+  static constexpr double kFrequencyMin = 1e-2, kFrequencyMax = 1e4;    ///< rad/s (structure, gear, hydraulics, loop corners)
+  static constexpr double kDOverCMax = 1e3;                             ///< 1/s
   static constexpr double kGearRatioMin = 1.0, kGearRatioMax = 1e6;     ///< the report: 28 700
-  static constexpr double kInertiaRatioMax = 1e3;                       ///< J_i / J_B
+  static constexpr double kInertiaRatioMin = 1e-4, kInertiaRatioMax = 1e2;  ///< J_i / J_B
   static constexpr double kWeightMax = 10.0;                            ///< |a_i|
-  static constexpr double kLoopGainMax = 1e6;                           ///< K_r / omega_m^2 (the report: 25.01)
+  static constexpr double kLoopGainMax = 1e4;                           ///< K_r / omega_m^2 (the report: 25.01)
 };
 
 struct AxisModel {

@@ -111,11 +111,24 @@ Document::Document(const std::string& text, std::string file, const std::vector<
       throw InputError(file_, 0, ov.key, "--set " + ov.key + "=" + ov.value + ": value is not valid YAML (" + e.msg + ")");
     }
     // Walk the dotted path, creating mappings as needed, then assign.
+    // KEY is a dotted path of identifiers (the keys of model and scenario files):
+    // "J_B", "rate_loop.K_r"; no empty component ("J_B." or "a..b").
     std::vector<std::string> parts;
-    std::stringstream ss(ov.key);
-    for (std::string p; std::getline(ss, p, '.');) {
-      if (p.empty()) throw InputError(file_, 0, ov.key, "--set: empty component in key path");
-      parts.push_back(p);
+    {
+      std::string cur;
+      for (std::size_t i = 0; i <= ov.key.size(); ++i) {
+        const char c = i < ov.key.size() ? ov.key[i] : '.';
+        if (c == '.') {
+          if (cur.empty()) throw InputError(file_, 0, ov.key, "--set: empty component in the key path '" + ov.key + "'");
+          parts.push_back(cur);
+          cur.clear();
+        } else if ((c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_') {
+          cur += c;
+        } else {
+          throw InputError(file_, 0, io::printable(ov.key), "--set: a key path is names of letters, digits and _ joined by '.', got '" +
+                                                               io::printable(ov.key) + "'");
+        }
+      }
     }
     YAML::Node node = root_;
     for (std::size_t i = 0; i + 1 < parts.size(); ++i) {

@@ -220,6 +220,7 @@ Profile read_profile(const Document& doc, const YAML::Node& n, const std::string
     doc.fail(path + ".kind", kn, std::string("expected one of none, constant, step, ramp, sine, table") +
                                      (position ? ", slew" : "") + ", got '" + kind_name + "'");
   }
+  if (path == "command" && n["position"].IsDefined()) keys.push_back("position");  // {kind: table, position: true, ...}
   doc.reject_unknown_keys(n, path, keys);
   return p;
 }
@@ -399,14 +400,8 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
   {
     const std::string kind = cn["kind"].IsDefined() ? cn["kind"].Scalar() : "";
     s.position_command = kind == "slew" || (kind == "table" && cn["position"].IsDefined());
-    YAML::Node c = cn;
-    if (cn["position"].IsDefined()) {
-      // {kind: table, position: true, file: ...}: a position table
-      s.position_command = doc.boolean(cn["position"], "command.position");
-      c = YAML::Clone(cn);
-      c.remove("position");
-    }
-    s.command = read_profile(doc, c, "command", s.position_command || kind == "slew", base);
+    if (cn["position"].IsDefined()) s.position_command = doc.boolean(cn["position"], "command.position");
+    s.command = read_profile(doc, cn, "command", s.position_command || kind == "slew", base);
     if (s.position_command && !(s.machine.position_gain > 0.0))
       doc.fail("machine.position_gain", root["machine"].IsDefined() ? root["machine"] : root,
                "a position command needs machine.position_gain > 0 (1/s)");

@@ -89,6 +89,11 @@ TEST(CliSafety, TablesStayInTheScenarioFolderAndAreNotEchoed) {
   const CliRun p = run("simulate " + ps + " --out " + tmp_dir() + "/table-out");
   EXPECT_EQ(p.code, 3) << p.out;
   EXPECT_TRUE(contains(p.out, "pos.csv:3:")) << p.out;
+  // And an error in the position table's own keys points at the command's line (it said line 1).
+  const std::string pm = write_file("pos-missing.yaml", replace(ps.empty() ? "" : read(ps), "file: pos.csv", "file: missing.csv"));
+  const CliRun m = run("simulate " + pm + " --out " + tmp_dir() + "/table-out");
+  EXPECT_EQ(m.code, 3) << m.out;
+  EXPECT_TRUE(contains(m.out, "pos-missing.yaml:5: key 'command.file'")) << m.out;
 }
 
 TEST(CliSafety, InputsMustBeRegularFiles) {

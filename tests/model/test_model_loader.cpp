@@ -205,7 +205,7 @@ TEST(AxisModelValidate, NamesFieldValueAndRule) {
   ASSERT_EQ(issues.size(), 2u);
   EXPECT_EQ(issues[0].field, "J_m");
   EXPECT_EQ(issues[0].value, "-1");
-  EXPECT_NE(issues[0].rule.find("inertia in kg m^2 at the motor shaft within [1e-06, 1000000]"), std::string::npos) << issues[0].rule;
+  EXPECT_NE(issues[0].rule.find("inertia in kg m^2 at the motor shaft within [0.0001, 1000]"), std::string::npos) << issues[0].rule;
   EXPECT_EQ(issues[1].field, "mode_frequencies[1]");
   AxisModel e = load_model("dsn64m-elevation");
   e.alidade.reset();
