@@ -12,6 +12,7 @@
 #include "model/units.hpp"
 #include "report/gnuplot.hpp"
 #include "report/json_writer.hpp"
+#include "simulation/output_table.hpp"
 #include "simulation/run_summary.hpp"
 #include "simulation/scenario.hpp"
 
@@ -67,33 +68,17 @@ int run_simulate(int argc, char** argv) {
   make_directories(dir);
   const std::string csv_path = dir + "/timeseries.csv";
   io::OutputFile csv(csv_path);
-  csv << "time_s,rate_command_deg_s,tachometer_deg_s,encoder_rate_deg_s,autocollimator_rate_deg_s,position_command_deg,"
-         "encoder_error_mdeg,autocollimator_error_mdeg,P_A_psi,P_B_psi,valve_current_mA,valve_saturated";
-  for (int k = 1; k <= 4; ++k) csv << ",mesh" << k << "_deflection_mrad";
-  for (int k = 1; k <= 4; ++k) csv << ",mesh" << k << "_contact";
-  for (int k = 1; k <= 4; ++k) csv << ",mesh" << k << "_torque_Nm";
-  for (int k = 1; k <= 4; ++k) csv << ",countertorque" << k << "_Nm";
-  for (int k = 1; k <= 4; ++k) csv << ",control_mesh" << k << "_deflection_mrad";
-  csv << ",wind_torque_axis_Nm,energy_residual_J\n";
+  csv << simulation::timeseries_header() << '\n';  // the columns' table: simulation/output_table.cpp
 
-  const double N = params.gear_ratio, to_deg = units::kRadToDeg / N;
-  const double psi = units::kPsiToPa;
+  const double N = params.gear_ratio;
   simulation::RunSummarizer summarizer(sc, params);
   long rows = 0;
   const auto wall0 = std::chrono::steady_clock::now();
   bool progress_shown = false;
   auto on_sample = [&](const multibody::MachineSample& s) {
     summarizer.add(s);
-    csv << s.time << ',' << s.rate_command * to_deg << ',' << s.tachometer * to_deg << ',' << s.encoder_rate * to_deg << ','
-        << s.autocollimator_rate * to_deg << ',' << s.position_command * units::kRadToDeg / N << ','
-        << summarizer.encoder_error_mdeg(s) << ',' << summarizer.autocollimator_error_mdeg(s) << ',' << s.P_A / psi << ','
-        << s.P_B / psi << ',' << s.valve_current * 1e3 << ',' << (s.saturated ? 1 : 0);
-    for (double d : s.mesh_deflection) csv << ',' << d * 1e3;
-    for (int c : s.mesh_contact) csv << ',' << c;
-    for (double t : s.mesh_torque) csv << ',' << t;
-    for (double t : s.countertorque) csv << ',' << t;
-    for (double d : s.control_mesh_deflection) csv << ',' << d * 1e3;
-    csv << ',' << s.wind_torque * N << ',' << summarizer.energy_residual(s) << '\n';
+    simulation::write_timeseries_row(csv.stream(), {s, summarizer, N});
+    csv.stream() << '\n';
     if (++rows % 100 == 0) csv.flush();
   };
   double last_shown = -1.0;
@@ -142,21 +127,14 @@ int run_simulate(int argc, char** argv) {
     w.field("end_time_s", res.end_time).field("duration_s", sc.simulation.duration);
     if (!res.completed) w.field("stop_reason", res.stop_reason);
     w.field("units", "angles mdeg at the axis, pressure psi, current mA, energy J");
-    w.field("peak_encoder_error_mdeg", sum.peak_encoder_error_mdeg).field("rms_encoder_error_mdeg", sum.rms_encoder_error_mdeg);
-    w.field("peak_autocollimator_error_mdeg", sum.peak_autocollimator_error_mdeg)
-        .field("rms_autocollimator_error_mdeg", sum.rms_autocollimator_error_mdeg);
-    if (sum.rate_settling_time_s) w.field("rate_settling_time_s", *sum.rate_settling_time_s);
-    else w.key("rate_settling_time_s").null();  // no rate asked (e.g. holding against wind): nothing to settle to
-    w.field("peak_pressure_psi", sum.peak_pressure_psi).field("peak_load_pressure_psi", sum.peak_load_pressure_psi);
-    w.field("peak_valve_current_mA", sum.peak_valve_current_mA).field("valve_current_limit_mA", sum.valve_current_limit_mA);
-    w.field("time_in_saturation_s", sum.time_in_saturation_s).field("saturation_entries", sum.saturation_entries);
-    w.field("backlash_openings", sum.backlash_openings).field("backlash_closings", sum.backlash_closings);
-    w.field("events_located", sum.events_located);
-    if (sum.first_backlash_opening_s) w.field("first_backlash_opening_s", *sum.first_backlash_opening_s);
-    else w.key("first_backlash_opening_s").null();
-    w.field("stayed_linear", sum.stayed_linear);
-    w.field("energy_residual_J", sum.energy_residual_J).field("energy_throughput_J", sum.energy_throughput_J);
-    w.field("energy_residual_relative", sum.energy_residual_relative);
+    for (const auto& f : simulation::summary_fields()) {  // the summary's table: simulation/output_table.cpp
+      const std::optional<double> v = f.value(sum);
+      w.key(f.name);
+      if (!v) w.null();
+      else if (f.kind == simulation::SummaryField::Kind::Integer) w.value(static_cast<long>(*v));
+      else if (f.kind == simulation::SummaryField::Kind::Boolean) w.value(*v != 0.0);
+      else w.value(*v);
+    }
     w.key("integrator_statistics").begin_object();
     w.field("steps", res.stats.steps).field("rhs_evaluations", res.stats.rhs_evaluations);
     w.field("jacobian_evaluations", res.stats.jacobian_evaluations).field("error_test_failures", res.stats.error_test_failures);
@@ -170,15 +148,21 @@ int run_simulate(int argc, char** argv) {
   int rc = res.completed ? kExitOk : kExitFailure;
   try {
     const std::string title = sc.name + " (" + sc.model.name + ")";
+    // Columns by name from the time-series table (simulation/output_table.hpp).
+    auto col = [](const char* name) { return simulation::timeseries_column(name); };
     report::write_timeseries_plot(dir + "/rates.svg", title, csv_path,
-                                  {{"rate, axis deg/s", {{2, "command"}, {3, "tachometer"}, {4, "encoder"}}}});
+                                  {{"rate, axis deg/s", {{col("rate_command_deg_s"), "command"}, {col("tachometer_deg_s"), "tachometer"},
+                                                         {col("encoder_rate_deg_s"), "encoder"}}}});
     report::write_timeseries_plot(dir + "/errors.svg", title, csv_path,
-                                  {{"position error, mdeg", {{7, "encoder"}, {8, "autocollimator"}}}});
+                                  {{"position error, mdeg", {{col("encoder_error_mdeg"), "encoder"}, {col("autocollimator_error_mdeg"), "autocollimator"}}}});
     report::write_timeseries_plot(dir + "/hydraulics.svg", title, csv_path,
-                                  {{"pressure, psi", {{9, "P_A"}, {10, "P_B"}}}, {"valve current, mA", {{11, "current"}}}});
+                                  {{"pressure, psi", {{col("P_A_psi"), "P_A"}, {col("P_B_psi"), "P_B"}}},
+                                   {"valve current, mA", {{col("valve_current_mA"), "current"}}}});
     report::write_timeseries_plot(dir + "/meshes.svg", title, csv_path,
-                                  {{"mesh deflection, motor mrad", {{13, "mesh 1"}, {14, "mesh 2"}, {15, "mesh 3"}, {16, "mesh 4"}}},
-                                   {"mesh torque, N-m", {{21, "mesh 1"}, {22, "mesh 2"}, {23, "mesh 3"}, {24, "mesh 4"}}}});
+                                  {{"mesh deflection, motor mrad", {{col("mesh1_deflection_mrad"), "mesh 1"}, {col("mesh2_deflection_mrad"), "mesh 2"},
+                                                                    {col("mesh3_deflection_mrad"), "mesh 3"}, {col("mesh4_deflection_mrad"), "mesh 4"}}},
+                                   {"mesh torque, N-m", {{col("mesh1_torque_Nm"), "mesh 1"}, {col("mesh2_torque_Nm"), "mesh 2"},
+                                                         {col("mesh3_torque_Nm"), "mesh 3"}, {col("mesh4_torque_Nm"), "mesh 4"}}}});
   } catch (const report::PlotError& e) {
     std::cerr << "antservo simulate: " << e.what() << "\n";
     rc = rc == kExitOk ? kExitFailure : rc;

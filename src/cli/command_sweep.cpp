@@ -17,6 +17,7 @@
 #include "cli/commands.hpp"
 #include "report/gnuplot.hpp"
 #include "report/json_writer.hpp"
+#include "simulation/output_table.hpp"
 #include "simulation/run_summary.hpp"
 #include "simulation/scenario.hpp"
 
@@ -45,6 +46,21 @@ struct Range {
   int count = 0;
 };
 
+/// The summary fields a sweep row holds, after the value and `completed` (names from
+/// simulation::summary_fields()), then wall_time_s.
+const char* const kSweepColumns[] = {"first_backlash_opening_s", "backlash_openings", "saturation_entries", "time_in_saturation_s",
+                                     "peak_encoder_error_mdeg", "rms_encoder_error_mdeg", "peak_autocollimator_error_mdeg",
+                                     "rms_autocollimator_error_mdeg", "peak_pressure_psi", "peak_load_pressure_psi",
+                                     "rate_settling_time_s", "energy_residual_relative"};
+/// The 1-based column of a summary field in sweep.csv (the value is column 1, completed 2).
+int sweep_column(const std::string& name) {
+  int c = 3;
+  for (const char* n : kSweepColumns) {
+    if (name == n) return c;
+    ++c;
+  }
+  throw std::out_of_range("no sweep column '" + name + "'");
+}
 /// Most runs of one sweep (each a whole simulation).
 constexpr long kMaxSweepRuns = 1000;
 
@@ -100,9 +116,9 @@ int run_sweep(int argc, char** argv) {
   make_directories(dir);
   const std::string csv_path = dir + "/sweep.csv";
   io::OutputFile csv(csv_path);
-  csv << range.key << ",completed,first_backlash_opening_s,backlash_openings,saturation_entries,time_in_saturation_s,"
-      << "peak_encoder_error_mdeg,rms_encoder_error_mdeg,peak_autocollimator_error_mdeg,rms_autocollimator_error_mdeg,"
-      << "peak_pressure_psi,peak_load_pressure_psi,rate_settling_time_s,energy_residual_relative,wall_time_s\n";
+  csv << range.key << ",completed";
+  for (const char* name : kSweepColumns) csv << ',' << simulation::summary_field(name).name;
+  csv << ",wall_time_s\n";
   std::printf("%s: %s over %d values from %g to %g%s\n", scenarios.front().name.c_str(), range.key.c_str(), range.count,
               range.from, range.to, log ? " (log)" : "");
   std::printf("%14s %9s %14s %9s %12s %12s %12s\n", range.key.size() > 14 ? "value" : range.key.c_str(), "completed",
@@ -125,11 +141,16 @@ int run_sweep(int argc, char** argv) {
       rc = kExitFailure;
       std::fprintf(stderr, "\nantservo sweep: %s = %g: %s\n", range.key.c_str(), values[k], res.stop_reason.c_str());
     }
-    csv << report::JsonWriter::number(values[k]) << ',' << (r.completed ? 1 : 0) << ',' << optional_number(r.first_backlash_opening_s)
-        << ',' << r.backlash_openings << ',' << r.saturation_entries << ',' << r.time_in_saturation_s << ','
-        << r.peak_encoder_error_mdeg << ',' << r.rms_encoder_error_mdeg << ',' << r.peak_autocollimator_error_mdeg << ','
-        << r.rms_autocollimator_error_mdeg << ',' << r.peak_pressure_psi << ',' << r.peak_load_pressure_psi << ','
-        << optional_number(r.rate_settling_time_s) << ',' << r.energy_residual_relative << ',' << res.stats.wall_seconds << '\n';
+    csv << report::JsonWriter::number(values[k]) << ',' << (r.completed ? 1 : 0);
+    for (const char* name : kSweepColumns) {
+      const simulation::SummaryField& f = simulation::summary_field(name);
+      const std::optional<double> v = f.value(r);
+      csv << ',';
+      if (f.kind == simulation::SummaryField::Kind::OptionalNumber) csv << optional_number(v);
+      else if (f.kind == simulation::SummaryField::Kind::Integer || f.kind == simulation::SummaryField::Kind::Boolean) csv << static_cast<long>(*v);
+      else csv << *v;
+    }
+    csv << ',' << res.stats.wall_seconds << '\n';
     csv.flush();  // checked: a failed write ends the sweep with the path and the reason
     char first[32] = "-";
     if (r.first_backlash_opening_s) std::snprintf(first, sizeof first, "%.3f", *r.first_backlash_opening_s);
@@ -149,9 +170,10 @@ int run_sweep(int argc, char** argv) {
   // The plot helper takes time series against column 1; here column 1 is the swept value.
   if (write_plot("sweep", "plot", svg, [&] {
         report::write_timeseries_plot(svg, title, csv_path,
-                                      {{"backlash openings", {{4, "openings"}}},
-                                       {"first opening, s", {{3, "first backlash opening"}}},
-                                       {"peak error, mdeg", {{7, "encoder"}, {9, "autocollimator"}}}},
+                                      {{"backlash openings", {{sweep_column("backlash_openings"), "openings"}}},
+                                       {"first opening, s", {{sweep_column("first_backlash_opening_s"), "first backlash opening"}}},
+                                       {"peak error, mdeg", {{sweep_column("peak_encoder_error_mdeg"), "encoder"},
+                                                             {sweep_column("peak_autocollimator_error_mdeg"), "autocollimator"}}}},
                                       report::ColumnAxis{range.key, log, true, std::min(range.from, range.to),
                                                          std::max(range.from, range.to)});
       }) != kExitOk)

@@ -21,6 +21,36 @@ struct View {
 };
 View view(const SimTK::State& s) { return {s.getTime(), &s.getY()[0]}; }
 enum Z { kPA = 0, kPB, kXM, kXM1, kCommandAngle, kHydraulicWork, kDissipated, kExternalWork, kThroughput, kValve, kLimitedRate, kZCount };
+/// The Z states' table, in enum order: name, unit and characteristic size (the
+/// absolute tolerance at rtol 1e-7). Pressures 1 Pa; the rate-loop networks 1e-6
+/// (their units are those of K_r x rate, 1/s^3); the command angle 1e-9 rad; energies
+/// 1e-9 J; the spool current 1e-9 A; the limited rate 1e-8 rad/s.
+struct ZInfo {
+  Z index;
+  const char* name;
+  const char* unit;
+  double scale;
+};
+constexpr ZInfo kZTable[] = {
+    {kPA, "P_A", "Pa", 1.0},
+    {kPB, "P_B", "Pa", 1.0},
+    {kXM, "xM rate-loop feedback network", "rad/s^3", 1e-6},
+    {kXM1, "xM+1 rate-loop forward network", "rad/s^3", 1e-6},
+    {kCommandAngle, "command angle", "rad", 1e-9},
+    {kHydraulicWork, "hydraulic work", "J", 1e-9},
+    {kDissipated, "dissipated energy", "J", 1e-9},
+    {kExternalWork, "external work", "J", 1e-9},
+    {kThroughput, "energy throughput", "J", 1e-9},
+    {kValve, "valve spool current", "A", 1e-9},
+    {kLimitedRate, "limited rate command", "rad/s", 1e-8},
+};
+static_assert(sizeof(kZTable) / sizeof(kZTable[0]) == kZCount, "one kZTable entry per Z state");
+constexpr bool z_table_in_order() {
+  for (int i = 0; i < kZCount; ++i)
+    if (kZTable[i].index != i) return false;
+  return true;
+}
+static_assert(z_table_in_order(), "kZTable in the order of enum Z");
 }  // namespace
 
 struct AxisMachine::Impl {
@@ -38,6 +68,8 @@ struct AxisMachine::Impl {
   bool has_rotors = false;
   drivetrain::GearMesh control_mesh;
   SimTK::SubsystemIndex control_index;
+  std::vector<RootInfo> root_table;
+  std::vector<StateInfo> state_table;
   // derived
   drivetrain::GearMesh mesh;
   double T_ct = 0.0, K_q = 0.0, k_e = 0.0, P_mid = 0.0, V = 0.0;
@@ -481,6 +513,41 @@ AxisMachine::AxisMachine(const MachineParameters& params, MachineInputs inputs)
   if (m.n_u > kMaxMobilities)
     throw std::invalid_argument("AxisMachine: " + std::to_string(m.n_u) + " bodies, more than the " +
                                 std::to_string(kMaxMobilities) + " it has room for");
+  // The contracts' tables: roots and states.
+  if (o.backlash)
+    for (int k = 0; k < kReducers; ++k) m.root_table.push_back({"mesh " + std::to_string(k + 1) + " contact", RootInfo::Kind::MeshContact, k});
+  m.root_table.push_back({"valve saturation", RootInfo::Kind::ValveSaturation, 0});
+  if (m.line.relief_pressure > 0.0) {
+    m.root_table.push_back({"relief A", RootInfo::Kind::Relief, 0});
+    m.root_table.push_back({"relief B", RootInfo::Kind::Relief, 1});
+  }
+  if (m.has_rotors && m.control_mesh.clearance > 0.0)
+    for (int k = 0; k < kReducers; ++k)
+      m.root_table.push_back({"control mesh " + std::to_string(k + 1) + " contact", RootInfo::Kind::ControlMeshContact, k});
+  if (o.accel_limit > 0.0) m.root_table.push_back({"acceleration limit", RootInfo::Kind::AccelerationLimit, 0});
+  {
+    // q and u per pin (angles 1e-9 rad at the motor shaft, about 2e-12 deg at the
+    // axis; rates 1e-8 rad/s), then the Z table.
+    std::vector<std::string> body(static_cast<std::size_t>(m.n_u));
+    const SimTK::State& s0 = m.system.getDefaultState();
+    auto name = [&](const SimTK::MobilizedBody& b, const std::string& n) {
+      body[static_cast<std::size_t>(b.getFirstUIndex(s0))] = n;
+    };
+    name(m.bull, "bullgear");
+    for (std::size_t i = 0; i < m.modes.size(); ++i) name(m.modes[i], "mode " + std::to_string(i + 1));
+    if (m.has_alidade) {
+      name(m.A1, "alidade 1");
+      name(m.A2, "alidade 2");
+    }
+    for (int k = 0; k < kReducers; ++k) {
+      name(m.reducers[k], "reducer " + std::to_string(k + 1));
+      if (m.has_rotors) name(m.rotors[k], "control rotor " + std::to_string(k + 1));
+    }
+    for (const auto& b : body) m.state_table.push_back({"q " + b, "rad", 1e-9});
+    for (const auto& b : body) m.state_table.push_back({"u " + b, "rad/s", 1e-8});
+    for (const ZInfo& z : kZTable) m.state_table.push_back({z.name, z.unit, z.scale});
+    if (static_cast<int>(m.state_table.size()) != m.n_y) throw std::logic_error("AxisMachine: the state table does not match Y");
+  }
   // M and M^-1 from Simbody, once (see Impl::M): constant for pins about one axis.
   SimTK::State s0 = m.system.getDefaultState();
   m.system.realize(s0, SimTK::Stage::Position);
@@ -561,11 +628,8 @@ MachineSample AxisMachine::sample(double t, const double* y) const {
   return o;
 }
 
-int AxisMachine::root_count() const {
-  const Impl& m = *impl_;
-  return (m.p.options.backlash ? kReducers : 0) + 1 + (m.line.relief_pressure > 0.0 ? 2 : 0) +
-         (m.has_rotors && m.control_mesh.clearance > 0.0 ? kReducers : 0) + (m.p.options.accel_limit > 0.0 ? 1 : 0);
-}
+const std::vector<RootInfo>& AxisMachine::root_table() const { return impl_->root_table; }
+int AxisMachine::root_count() const { return static_cast<int>(impl_->root_table.size()); }
 
 void AxisMachine::roots(const SimTK::State& state, double* g) const { roots(state.getTime(), &state.getY()[0], g); }
 
@@ -573,16 +637,17 @@ void AxisMachine::roots(double t, const double* y, double* g) const {
   const Impl& m = *impl_;
   const View s{t, y};
   int n = 0;  // state variables only: no realization needed
-  if (m.p.options.backlash)
-    for (int k = 0; k < kReducers; ++k) g[n++] = drivetrain::mesh_contact_margin(m.mesh, m.deflection(k, s));
-  g[n++] = std::abs(m.current_demand(s)) - m.p.drive.valve.current_limit;
-  if (m.line.relief_pressure > 0.0) {  // relief valves opening or closing
-    g[n++] = m.z(s)[kPA] - m.line.relief_pressure;
-    g[n++] = m.z(s)[kPB] - m.line.relief_pressure;
+  for (const RootInfo& r : m.root_table) {
+    switch (r.kind) {
+      case RootInfo::Kind::MeshContact: g[n++] = drivetrain::mesh_contact_margin(m.mesh, m.deflection(r.index, s)); break;
+      case RootInfo::Kind::ValveSaturation: g[n++] = std::abs(m.current_demand(s)) - m.p.drive.valve.current_limit; break;
+      case RootInfo::Kind::Relief: g[n++] = m.z(s)[r.index == 0 ? kPA : kPB] - m.line.relief_pressure; break;
+      case RootInfo::Kind::ControlMeshContact:
+        g[n++] = drivetrain::mesh_contact_margin(m.control_mesh, m.control_deflection(r.index, s));
+        break;
+      case RootInfo::Kind::AccelerationLimit: g[n++] = std::abs(m.limiter_demand(s)) - m.p.options.accel_limit; break;
+    }
   }
-  if (m.has_rotors && m.control_mesh.clearance > 0.0)
-    for (int k = 0; k < kReducers; ++k) g[n++] = drivetrain::mesh_contact_margin(m.control_mesh, m.control_deflection(k, s));
-  if (m.p.options.accel_limit > 0.0) g[n++] = std::abs(m.limiter_demand(s)) - m.p.options.accel_limit;  // limiter clamps
 }
 
 int AxisMachine::state_size() const { return impl_->n_y; }
@@ -604,18 +669,11 @@ void AxisMachine::derivative(double t, const double* y, double* ydot) const {
   m.control_rates(s, ydot + m.z_start);
 }
 
+const std::vector<StateInfo>& AxisMachine::state_table() const { return impl_->state_table; }
+
 std::vector<double> AxisMachine::absolute_tolerances(double scale) const {
-  const Impl& m = *impl_;
-  const SimTK::State& s = m.system.getDefaultState();
-  const int nq = s.getNQ(), nu = s.getNU(), nz = s.getNZ();
   std::vector<double> atol;
-  // angles: 1e-9 rad at the motor shaft ~ 2e-12 deg at the axis; rates 1e-8 rad/s
-  for (int i = 0; i < nq; ++i) atol.push_back(1e-9 * scale);
-  for (int i = 0; i < nu; ++i) atol.push_back(1e-8 * scale);
-  const double energy = 1e-9 * scale;
-  const double zscale[kZCount] = {1.0 * scale, 1.0 * scale, 1e-6 * scale, 1e-6 * scale, 1e-9 * scale,
-                                  energy, energy, energy, energy, 1e-9 * scale, 1e-8 * scale};
-  for (int i = 0; i < nz; ++i) atol.push_back(zscale[std::min(i, kZCount - 1)]);
+  for (const StateInfo& st : impl_->state_table) atol.push_back(st.scale * scale);
   return atol;
 }
 

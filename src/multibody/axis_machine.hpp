@@ -139,6 +139,30 @@ struct MachineSample {
   }
 };
 
+/// One root function of the machine (AxisMachine::root_table): its name and what a
+/// sign change means, read by the integrators' event counting.
+struct RootInfo {
+  enum class Kind {
+    MeshContact,         ///< an output mesh's contact margin: falling = opening, rising = closing
+    ValveSaturation,     ///< |i| - limit: rising = entering saturation
+    Relief,              ///< a line pressure minus the relief setting
+    ControlMeshContact,  ///< a control-motor mesh's contact margin
+    AccelerationLimit,   ///< the limiter's |slope| - limit
+  };
+  std::string name;  ///< e.g. "mesh 2 contact", "valve saturation", "relief A"
+  Kind kind;
+  int index = 0;     ///< the mesh or line (0-based) for per-item kinds
+};
+
+/// One entry of the state vector y = (q, u, z) (AxisMachine::state_table): its name,
+/// unit and characteristic size, from which the integrator's absolute tolerances
+/// (scale x rtol/1e-7) and linearize's difference steps are taken.
+struct StateInfo {
+  std::string name;  ///< e.g. "q bullgear", "u mode 2", "P_A"
+  std::string unit;  ///< SI: "rad", "rad/s", "Pa", "J", "A"
+  double scale = 1.0;  ///< the absolute tolerance at rtol 1e-7, in unit
+};
+
 class AxisMachine {
  public:
   AxisMachine(const MachineParameters& p, MachineInputs inputs);
@@ -162,15 +186,18 @@ class AxisMachine {
   /// system().realize(s, Stage::Acceleration) followed by s.getYDot() to rounding
   /// (tested for every option), at a fraction of the cost.
   void derivative(double t, const double* y, double* ydot) const;
-  /// Root functions for event location, in this order: mesh contact margins (4, when
-  /// backlash is on), the valve saturation margin |i| - limit, the relief margins
-  /// P_A - P_relief, P_B - P_relief (when a relief valve is set), and the
-  /// control-motor mesh margins (4, when those meshes have a clearance), and the
-  /// acceleration limiter's clamp margin (1, when an acceleration limit is set).
+  /// Root functions for event location, one entry of root_table() each, in its
+  /// order: mesh contact margins (4, when backlash is on), the valve saturation
+  /// margin |i| - limit, the relief margins P_A - P_relief, P_B - P_relief (when a
+  /// relief valve is set), the control-motor mesh margins (4, when those meshes have
+  /// a clearance), and the acceleration limiter's clamp margin (when a limit is set).
+  const std::vector<RootInfo>& root_table() const;
   int root_count() const;
   void roots(const SimTK::State& s, double* g) const;
   void roots(double t, const double* y, double* g) const;
-  /// Absolute tolerances per Y entry (q, u, z), scaled to each state's size.
+  /// Every entry of y = (q, u, z) in order, named, with its unit and size.
+  const std::vector<StateInfo>& state_table() const;
+  /// Absolute tolerances per Y entry (q, u, z): state_table()'s scale times `scale`.
   std::vector<double> absolute_tolerances(double scale) const;
   const MachineParameters& parameters() const;
   const MachineInputs& inputs() const;

@@ -175,7 +175,6 @@ SimulationResult simulate(const multibody::AxisMachine& machine, const Simulatio
     res.stats.events_located = true;
     double t = 0.0;
     on_sample(machine.sample(ode.state()));
-    const int n_mesh = machine.parameters().options.backlash ? 4 : 0;
     for (long k = 1; k <= n_out; ++k) {
       const double target = out_time(k);
       while (true) {
@@ -212,14 +211,18 @@ SimulationResult simulate(const multibody::AxisMachine& machine, const Simulatio
           goto done;
         }
         const auto& r = cv.roots_found();
-        for (int j = 0; j < n_mesh; ++j) {
-          if (r[static_cast<std::size_t>(j)] < 0) {
-            ++res.stats.backlash_openings;
-            if (res.stats.first_backlash_opening < 0) res.stats.first_backlash_opening = t;
+        const auto& table = machine.root_table();  // what each root means
+        for (std::size_t j = 0; j < table.size(); ++j) {
+          if (table[j].kind == multibody::RootInfo::Kind::MeshContact) {
+            if (r[j] < 0) {
+              ++res.stats.backlash_openings;
+              if (res.stats.first_backlash_opening < 0) res.stats.first_backlash_opening = t;
+            }
+            if (r[j] > 0) ++res.stats.backlash_closings;
+          } else if (table[j].kind == multibody::RootInfo::Kind::ValveSaturation && r[j] > 0) {
+            ++res.stats.saturation_entries;
           }
-          if (r[static_cast<std::size_t>(j)] > 0) ++res.stats.backlash_closings;
         }
-        if (r[static_cast<std::size_t>(n_mesh)] > 0) ++res.stats.saturation_entries;
         if (o.restart_at_events) cv.reinitialize(t, y.data());
         if (t >= target) break;
       }

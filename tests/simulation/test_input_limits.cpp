@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
 
 #include "hydraulics/calibration.hpp"
 #include "model/model_loader.hpp"
@@ -158,4 +159,45 @@ TEST(InputLimits, ProfilesAndScenariosBuiltInCode) {
   ASSERT_EQ(issues.size(), 2u);
   EXPECT_EQ(issues[0].field, "name");
   EXPECT_EQ(issues[1].field, "duration");
+}
+
+TEST(ContractTables, StatesAndRootsAreNamedOncePerEntry) {
+  // For the option sets that change the layout: alidade or not, rotors, relief,
+  // acceleration limit. Each table has exactly one entry per state / root function.
+  struct Case {
+    const char* model;
+    multibody::MachineOptions o;
+    hydraulics::DriveDesign d;
+    int roots;
+  };
+  multibody::MachineOptions plain, full;
+  full.backlash = true;
+  full.clearance = 0.02;
+  full.control_motor_mesh = true;
+  full.control_motor_stiffness = 500.0;
+  full.control_motor_clearance = 0.05;
+  full.accel_limit = 10.0;
+  hydraulics::DriveDesign relief;
+  relief.relief_pressure = 2000.0 * 6894.757293168361;
+  relief.relief_conductance = 1e-9;
+  for (const Case& c : {Case{"dsn70m-azimuth", plain, {}, 1}, Case{"dsn70m-elevation", full, relief, 4 + 1 + 2 + 4 + 1}}) {
+    const multibody::AxisMachine m(multibody::machine_parameters(model::load_model(c.model), {}, c.d, c.o), {});
+    const auto& st = m.state_table();
+    ASSERT_EQ(static_cast<int>(st.size()), m.state_size()) << c.model;
+    std::set<std::string> names;
+    for (const auto& e : st) {
+      EXPECT_TRUE(names.insert(e.name).second) << "twice: " << e.name;
+      EXPECT_GT(e.scale, 0.0) << e.name;
+      EXPECT_FALSE(e.unit.empty()) << e.name;
+    }
+    EXPECT_EQ(st.front().name, "q bullgear");
+    // Y = (q, u, z): the first Z state, P_A, follows the q and u entries of every pin.
+    const std::size_t pins = (st.size() - 11) / 2;
+    EXPECT_EQ(st[2 * pins].name, "P_A");
+    EXPECT_EQ(st[pins].name, "u bullgear");
+    EXPECT_EQ(m.root_count(), c.roots) << c.model;
+    ASSERT_EQ(m.root_table().size(), static_cast<std::size_t>(c.roots));
+    std::set<std::string> roots;
+    for (const auto& r : m.root_table()) EXPECT_TRUE(roots.insert(r.name).second) << r.name;
+  }
 }

@@ -1,0 +1,120 @@
+#include "simulation/output_table.hpp"
+
+#include <ostream>
+#include <stdexcept>
+
+#include "model/units.hpp"
+
+namespace antservo::simulation {
+
+namespace {
+using Row = SampleRow;
+double axis_deg(const Row& r, double motor) { return motor * units::kRadToDeg / r.gear_ratio; }
+
+std::vector<TimeSeriesColumn> make_columns() {
+  std::vector<TimeSeriesColumn> c = {
+      {"time_s", "s", "simulated time", [](const Row& r) { return r.sample.time; }},
+      {"rate_command_deg_s", "deg/s at the axis", "the rate the loop is asked for", [](const Row& r) { return axis_deg(r, r.sample.rate_command); }},
+      {"tachometer_deg_s", "deg/s at the axis", "mean motor rate relative to the housing, over the gear ratio",
+       [](const Row& r) { return axis_deg(r, r.sample.tachometer); }},
+      {"encoder_rate_deg_s", "deg/s at the axis", "bullgear rate relative to the alidade", [](const Row& r) { return axis_deg(r, r.sample.encoder_rate); }},
+      {"autocollimator_rate_deg_s", "deg/s at the axis", "RF-axis rate a0 theta_B' + sum a_i theta_i'",
+       [](const Row& r) { return axis_deg(r, r.sample.autocollimator_rate); }},
+      {"position_command_deg", "deg at the axis", "position command (the integral of the rate command for rate scenarios)",
+       [](const Row& r) { return axis_deg(r, r.sample.position_command); }},
+      {"encoder_error_mdeg", "mdeg at the axis", "position command minus encoder angle", [](const Row& r) { return r.run.encoder_error_mdeg(r.sample); }},
+      {"autocollimator_error_mdeg", "mdeg at the axis", "position command minus autocollimator angle",
+       [](const Row& r) { return r.run.autocollimator_error_mdeg(r.sample); }},
+      {"P_A_psi", "psi", "line A pressure", [](const Row& r) { return r.sample.P_A / units::kPsiToPa; }},
+      {"P_B_psi", "psi", "line B pressure", [](const Row& r) { return r.sample.P_B / units::kPsiToPa; }},
+      {"valve_current_mA", "mA", "valve current after the limit", [](const Row& r) { return r.sample.valve_current * 1e3; }},
+      {"valve_saturated", "1", "1 while the current demand exceeds the limit", [](const Row& r) { return r.sample.saturated ? 1.0 : 0.0; }},
+  };
+  auto per_mesh = [&](const char* prefix, const char* suffix, const char* unit, const char* what, auto get) {
+    for (int k = 0; k < 4; ++k)
+      c.push_back({std::string(prefix) + std::to_string(k + 1) + suffix, unit, std::string(what) + " of reducer " + std::to_string(k + 1),
+                   [k, get](const Row& r) { return get(r.sample, k); }});
+  };
+  per_mesh("mesh", "_deflection_mrad", "motor mrad", "output-mesh deflection",
+           [](const multibody::MachineSample& s, int k) { return s.mesh_deflection[static_cast<std::size_t>(k)] * 1e3; });
+  per_mesh("mesh", "_contact", "1", "output-mesh contact (-1, 0 open, +1)",
+           [](const multibody::MachineSample& s, int k) { return static_cast<double>(s.mesh_contact[static_cast<std::size_t>(k)]); });
+  per_mesh("mesh", "_torque_Nm", "N m at the motor shaft", "output-mesh torque",
+           [](const multibody::MachineSample& s, int k) { return s.mesh_torque[static_cast<std::size_t>(k)]; });
+  per_mesh("countertorque", "_Nm", "N m at the motor shaft", "countertorque",
+           [](const multibody::MachineSample& s, int k) { return s.countertorque[static_cast<std::size_t>(k)]; });
+  per_mesh("control_mesh", "_deflection_mrad", "motor mrad", "control-motor mesh deflection (rotor - reducer)",
+           [](const multibody::MachineSample& s, int k) { return s.control_mesh_deflection[static_cast<std::size_t>(k)] * 1e3; });
+  c.push_back({"wind_torque_axis_Nm", "N m at the axis", "wind torque", [](const Row& r) { return r.sample.wind_torque * r.gear_ratio; }});
+  c.push_back({"energy_residual_J", "J", "mechanical energy balance residual since the first row",
+               [](const Row& r) { return r.run.energy_residual(r.sample); }});
+  return c;
+}
+
+std::vector<SummaryField> make_fields() {
+  using K = SummaryField::Kind;
+  using S = RunSummary;
+  auto opt = [](const std::optional<double>& v) { return v; };
+  return {
+      {"peak_encoder_error_mdeg", K::Number, [](const S& s) { return std::optional<double>(s.peak_encoder_error_mdeg); }},
+      {"rms_encoder_error_mdeg", K::Number, [](const S& s) { return std::optional<double>(s.rms_encoder_error_mdeg); }},
+      {"peak_autocollimator_error_mdeg", K::Number, [](const S& s) { return std::optional<double>(s.peak_autocollimator_error_mdeg); }},
+      {"rms_autocollimator_error_mdeg", K::Number, [](const S& s) { return std::optional<double>(s.rms_autocollimator_error_mdeg); }},
+      {"rate_settling_time_s", K::OptionalNumber, [opt](const S& s) { return opt(s.rate_settling_time_s); }},
+      {"peak_pressure_psi", K::Number, [](const S& s) { return std::optional<double>(s.peak_pressure_psi); }},
+      {"peak_load_pressure_psi", K::Number, [](const S& s) { return std::optional<double>(s.peak_load_pressure_psi); }},
+      {"peak_valve_current_mA", K::Number, [](const S& s) { return std::optional<double>(s.peak_valve_current_mA); }},
+      {"valve_current_limit_mA", K::Number, [](const S& s) { return std::optional<double>(s.valve_current_limit_mA); }},
+      {"time_in_saturation_s", K::Number, [](const S& s) { return std::optional<double>(s.time_in_saturation_s); }},
+      {"saturation_entries", K::Integer, [](const S& s) { return std::optional<double>(s.saturation_entries); }},
+      {"backlash_openings", K::Integer, [](const S& s) { return std::optional<double>(s.backlash_openings); }},
+      {"backlash_closings", K::Integer, [](const S& s) { return std::optional<double>(s.backlash_closings); }},
+      {"events_located", K::Boolean, [](const S& s) { return std::optional<double>(s.events_located ? 1.0 : 0.0); }},
+      {"first_backlash_opening_s", K::OptionalNumber, [opt](const S& s) { return opt(s.first_backlash_opening_s); }},
+      {"stayed_linear", K::Boolean, [](const S& s) { return std::optional<double>(s.stayed_linear ? 1.0 : 0.0); }},
+      {"energy_residual_J", K::Number, [](const S& s) { return std::optional<double>(s.energy_residual_J); }},
+      {"energy_throughput_J", K::Number, [](const S& s) { return std::optional<double>(s.energy_throughput_J); }},
+      {"energy_residual_relative", K::Number, [](const S& s) { return std::optional<double>(s.energy_residual_relative); }},
+  };
+}
+}  // namespace
+
+const std::vector<TimeSeriesColumn>& timeseries_columns() {
+  static const std::vector<TimeSeriesColumn> columns = make_columns();
+  return columns;
+}
+
+std::string timeseries_header() {
+  std::string h;
+  for (const auto& c : timeseries_columns()) h += (h.empty() ? "" : ",") + c.name;
+  return h;
+}
+
+void write_timeseries_row(std::ostream& os, const SampleRow& row) {
+  bool first = true;
+  for (const auto& c : timeseries_columns()) {
+    if (!first) os << ',';
+    first = false;
+    os << c.value(row);
+  }
+}
+
+int timeseries_column(const std::string& name) {
+  const auto& cs = timeseries_columns();
+  for (std::size_t i = 0; i < cs.size(); ++i)
+    if (cs[i].name == name) return static_cast<int>(i) + 1;
+  throw std::out_of_range("no time-series column '" + name + "'");
+}
+
+const std::vector<SummaryField>& summary_fields() {
+  static const std::vector<SummaryField> fields = make_fields();
+  return fields;
+}
+
+const SummaryField& summary_field(const std::string& name) {
+  for (const auto& f : summary_fields())
+    if (f.name == name) return f;
+  throw std::out_of_range("no summary field '" + name + "'");
+}
+
+}  // namespace antservo::simulation
