@@ -9,7 +9,10 @@
 #include <string>
 #include <sys/wait.h>
 
+#include "analysis/frequency_response.hpp"
 #include "cli/cli_helpers.hpp"
+#include "linear/rate_loop_model.hpp"
+#include "model/model_loader.hpp"
 
 TEST(Cli, HelpForEveryCommand) {
   for (const char* c : {"--help", "linear --help", "freqresp --help", "diagram --help", "validate --help", "simulate --help", "linearize --help", "assumptions --help", "sweep --help"}) {
@@ -114,13 +117,22 @@ TEST(Cli, FreqrespCsvJsonAndPlot) {
   int lines = 0;
   for (char ch : r.stdout_text) lines += ch == '\n';
   EXPECT_EQ(lines, 51);
-  // Closed rate loop at 0.01 rad/s: the loop gain is large (>30 dB), so the tachometer
-  // follows 1/B(0) = 81/7.1 of the command, the DC gain of the feedback lead/lag inverted.
+  // Closed rate loop at 0.01 rad/s, against a dense complex solve C (jwI - F)^-1 G of
+  // the library's matrices (an independent method; a direct solve in double strays by up
+  // to 4e-12 relative, README "Frequency response", which is 3.5e-11 dB). At DC
+  // the type-0 loop passes L/(1+L) = 0.976 of 1/B(0) = 81/7.1 (README): the DC gain
+  // times B(0) is checked against that figure to its printed 3 digits.
   const CliRun j = run("freqresp dsn70m-elevation --loop closed --omega 0.01:1000:20 --format json");
   ASSERT_EQ(j.code, 0);
   const YAML::Node n = YAML::Load(j.stdout_text);
   EXPECT_EQ(n["omega_rad_s"].size(), 20u);
-  EXPECT_NEAR(n["outputs"]["tachometer"]["magnitude_dB"][0].as<double>(), 20.0 * std::log10(81.0 / 7.1), 0.5);
+  const auto ss = antservo::linear::build_closed_loop(antservo::linear::lump(antservo::model::load_model("dsn70m-elevation"), {}));
+  const Eigen::MatrixXd h = ss.h(antservo::linear::Output::Tachometer);
+  const std::complex<double> y = antservo::analysis::dense_frequency_response(ss.F, ss.G, h, {0.0, 0.01})(0);
+  EXPECT_NEAR(n["outputs"]["tachometer"]["magnitude_dB"][0].as<double>(), 20.0 * std::log10(std::abs(y)), 3e-10);
+  // (F has the origin pole of the position states, so DC is taken at 1e-6 rad/s.)
+  const double dc = std::abs(antservo::analysis::dense_frequency_response(ss.F, ss.G, h, {0.0, 1e-6})(0));
+  EXPECT_NEAR(dc * 7.1 / 81.0, 0.976, 1e-3);
   const std::string svg = tmp_dir() + "/bode.svg";
   const CliRun p = run("freqresp dsn70m-elevation --loop closed --omega 0.1:100:200 --plot " + svg);
   ASSERT_EQ(p.code, 0) << p.out;

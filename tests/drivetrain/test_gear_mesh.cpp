@@ -27,10 +27,12 @@ TEST(GearMesh, DeadZoneSpringWithContactDamping) {
   EXPECT_NEAR(work, mesh_energy(m, x1) - mesh_energy(m, x0), 1e-9);
 }
 
-TEST(GearMesh, CountertorqueCancelsOnTheBullgear) {
+TEST(GearMesh, CountertorqueIsPressureTimesDisplacementWithItsSign) {
   const double T = countertorque(5e6, 2e-6, +1);
   EXPECT_DOUBLE_EQ(T, 10.0);
-  EXPECT_DOUBLE_EQ(countertorque(5e6, 2e-6, +1) * 2 + countertorque(5e6, 2e-6, -1) * 2, 0.0);
+  EXPECT_DOUBLE_EQ(countertorque(5e6, 2e-6, -1), -10.0);  // opposed pairs; that they cancel on the
+                                                          // bullgear is tested on the machine
+                                                          // (AxisMachine.PreloadedRestIsAnEquilibrium)
   const TorqueBiasProfile p{5.0, 0.6, 50.0};
   EXPECT_DOUBLE_EQ(torque_bias(p, 2.0), 5.0);
   EXPECT_DOUBLE_EQ(torque_bias(p, -40.0), 24.0);

@@ -67,8 +67,11 @@ TEST(ModelLoader, BuiltinModelsLoadWithUnitsConverted) {
   for (const auto& name : builtin_model_names()) EXPECT_TRUE(load_model(name).is_valid()) << name;
   // The report's kg-m^2 column uses about 1.3563 kg m^2 per ft-lb-s^2 (0.6640 -> 0.9006),
   // 3.5e-4 above the exact factor used here; see README "Units".
-  EXPECT_NEAR(parse_model(builtin("dsn64m-azimuth"), "x").J_m / 0.9006, 1.0, 4e-4);
-  EXPECT_GT(0.9006 / 0.6640 / 1.3558179483314004 - 1.0, 3e-4);
+  // The loader converts with the exact factor, so it is 3.5e-4 below the report's
+  // printed kg-m^2 (this fails if the loader took the report's factor, or none).
+  const double J_m = parse_model(builtin("dsn64m-azimuth"), "x").J_m;
+  EXPECT_NEAR(J_m / 0.9006, 1.0, 4e-4);
+  EXPECT_GT(0.9006 / J_m - 1.0, 3e-4);
 }
 
 TEST(ModelLoader, KgM2AndHzUnitsAreConverted) {

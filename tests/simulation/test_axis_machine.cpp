@@ -81,8 +81,10 @@ TEST(AxisMachine, SmallRateStepMatchesTheLinearModel) {
       err_e = std::max(err_e, std::abs(samples[i].encoder_rate - ye));
       EXPECT_FALSE(samples[i].saturated);
     }
-    EXPECT_LT(err_t, 0.01 * peak_t) << name << " tachometer";
-    EXPECT_LT(err_e, 0.01 * peak_e) << name << " encoder";
+    // Measured: tachometer 1.2e-6 (70-m EL) and 4.9e-7 (64-m AZ) of the peak, encoder
+    // 6.4e-5 and 1.8e-6; bounds under 10x the worst.
+    EXPECT_LT(err_t, 1e-5 * peak_t) << name << " tachometer";
+    EXPECT_LT(err_e, 5e-4 * peak_e) << name << " encoder";
   }
 }
 
@@ -135,7 +137,8 @@ TEST(AxisMachine, EnergyBalanceWithBacklashAndSaturation) {
     ASSERT_GT(last.energy_throughput, 0.0);
     double worst = 0.0;
     for (const auto& s : r.samples) worst = std::max(worst, std::abs(s.energy_residual(first)));
-    EXPECT_LT(worst, 1e-6 * last.energy_throughput) << "housing " << housing << ", throughput " << last.energy_throughput << " J";
+    // Measured: 7.2e-10 (without the housing term) and 1.5e-9 (with it) of the throughput.
+    EXPECT_LT(worst, 1e-8 * last.energy_throughput) << "housing " << housing << ", throughput " << last.energy_throughput << " J";
     EXPECT_GT(r.result.stats.saturation_entries, 0) << "housing " << housing;
     EXPECT_GT(r.result.stats.backlash_openings, 0) << "housing " << housing;
   }
@@ -155,7 +158,7 @@ TEST(AxisMachine, CvodeAndSimbodyIntegratorAgreeInOneProcess) {
     peak = std::max(peak, std::abs(a.samples[i].tachometer));
     err = std::max(err, std::abs(a.samples[i].tachometer - b.samples[i].tachometer));
   }
-  EXPECT_LT(err, 1e-4 * peak);
+  EXPECT_LT(err, 1e-6 * peak);  // measured 1.3e-7 of the peak
 }
 
 TEST(AxisMachine, HalvingTheToleranceConverges) {
@@ -188,6 +191,29 @@ TEST(AxisMachine, SaturatedSlewIsLimitedAtTheValveFlow) {
   EXPECT_TRUE(last.saturated);
   // No load at constant speed: P_A ~ P_B, so the flow is K_v i_max sqrt((P_S - P_R)/2) = V w_max.
   EXPECT_NEAR(last.tachometer, w_max, 0.02 * w_max);
+}
+
+TEST(AxisMachine, PreloadedRestIsAnEquilibrium) {
+  // Countertorque +T_ct on reducers 1, 2 and -T_ct on 3, 4 (T_ct = P_ct V_ct, closed
+  // form): each mesh carries its own preload and the four cancel on the bullgear, so
+  // at the preloaded rest every acceleration is zero.
+  for (const char* name : {"dsn70m-azimuth", "dsn70m-elevation"}) {
+    const auto o = backlash_options(1000);
+    const auto params = multibody::machine_parameters(model::load_model(name), {}, hydraulics::DriveDesign{}, o);
+    const multibody::AxisMachine machine(params, {});
+    const SimTK::State s = machine.initial_state();
+    const multibody::MachineSample smp = machine.sample(s);
+    const double T_ct = 1000 * 6894.757293168361 * 1.7e-6;
+    for (int k = 0; k < 4; ++k) {
+      EXPECT_NEAR(smp.countertorque[static_cast<std::size_t>(k)], k < 2 ? T_ct : -T_ct, 1e-12 * T_ct) << name << k;
+      EXPECT_NEAR(smp.mesh_torque[static_cast<std::size_t>(k)], k < 2 ? T_ct : -T_ct, 1e-9 * T_ct) << name << k;
+    }
+    std::vector<double> ydot(static_cast<std::size_t>(machine.state_size()));
+    machine.derivative(0.0, &s.getY()[0], ydot.data());
+    const int n_u = s.getNU();
+    for (int i = 0; i < n_u; ++i)  // u' = M^-1 f: T_ct / J_m/4 is about 30 rad/s^2; measured 0
+      EXPECT_NEAR(ydot[static_cast<std::size_t>(s.getNQ() + i)], 0.0, 1e-9) << name << " " << machine.state_table()[static_cast<std::size_t>(s.getNQ() + i)].name;
+  }
 }
 
 TEST(AxisMachine, WindBelowCountertorqueOpensNoMeshAboveItOpens) {
@@ -358,7 +384,8 @@ TEST(AxisMachine, TorqueBiasProfileKeepsTheMeshesPreloadedUnderLoad) {
   EXPECT_EQ(b.result.stats.backlash_openings, 0);
   EXPECT_EQ(b.samples.back().mesh_contact, (std::array<int, 4>{1, 1, -1, -1}));
   // energy still balances with a load-dependent countertorque
-  EXPECT_LT(std::abs(b.samples.back().energy_residual(b.samples.front())), 1e-6 * b.samples.back().energy_throughput);
+  // measured 3.3e-8 of the throughput
+  EXPECT_LT(std::abs(b.samples.back().energy_residual(b.samples.front())), 3e-7 * b.samples.back().energy_throughput);
 }
 
 
@@ -400,7 +427,8 @@ TEST(AxisMachine, LinearizationReproducesTheAnalyticPolesAndNamesTheExtraModes) 
     const auto id = simulation::identify_modes(lin.eigenvalues, analytic);
     ASSERT_EQ(id.matched_machine.size(), analytic.size());
     for (std::size_t i = 0; i < analytic.size(); ++i)
-      EXPECT_LT(id.relative_error[i], 1e-6) << name << " analytic pole " << analytic[i] << " machine " << id.matched_machine[i];
+      // measured: worst 1.1e-9 (70-m EL), 4.3e-9 (64-m AZ)
+      EXPECT_LT(id.relative_error[i], 3e-8) << name << " analytic pole " << analytic[i] << " machine " << id.matched_machine[i];
     // The extra modes: zero eigenvalues of the bookkeeping states (command angle, four
     // energy accumulators, the unused valve and acceleration-limiter states), the reducers moving against one
     // another (three pairs at +-j sqrt(K_G/J_m), no net flow, no bullgear torque), and
@@ -456,6 +484,7 @@ TEST(AxisMachine, PositionLoopLinearizationIsTheRateLoopClosedOnItsSensor) {
     EXPECT_EQ(ref.states(), linear::build_closed_loop(params.axis).states() + 1);
     const auto analytic = analysis::poles(ref.F);
     const auto id = simulation::identify_modes(lin.eigenvalues, analytic);
+    // measured worst 1.4e-7 and 4.5e-8 for the two sensors
     for (std::size_t i = 0; i < analytic.size(); ++i) EXPECT_LT(id.relative_error[i], 1e-6) << analytic[i];
     const auto fr = simulation::compare_frequency_response(lin, ref, analysis::log_space(0.1, 300.0, 300));
     const double bound = resonance_bound(id, analytic);
@@ -520,7 +549,7 @@ TEST(AxisMachine, ControlMotorMeshOpensWhenTheDriveReversesAndEnergyBalances) {
   // drive torque on one flank and, when the drive reverses, crosses to the other
   EXPECT_TRUE(pos && neg && open);
   const auto& last = r.samples.back();
-  EXPECT_LT(std::abs(last.energy_residual(r.samples.front())), 1e-6 * last.energy_throughput);
+  EXPECT_LT(std::abs(last.energy_residual(r.samples.front())), 5e-8 * last.energy_throughput);  // measured 6.4e-9
   // with no clearance the extra rotor only adds a stiff spring: no flank changes at all
   const SimRun tight = with(0.0);
   ASSERT_TRUE(tight.result.completed);
@@ -550,7 +579,8 @@ TEST(AxisMachine, HousingMotionTermMovesThePolesByOrderJmOverNrJHousing) {
     std::printf("%s, housing motion term: largest pole shift %.3e (J_m/(N_r J_housing) = %.3e)\n", name, shift, scale);
     EXPECT_GT(shift, 0.05 * scale) << name;
     EXPECT_LT(shift, 5.0 * scale) << name;
-    for (double e : off.relative_error) EXPECT_LT(e, 1e-6) << name;  // off: the report's model exactly
+    // off: the report's model exactly; measured worst 8.6e-10 (70-m EL), 7.8e-10 (70-m AZ)
+    for (double e : off.relative_error) EXPECT_LT(e, 8e-9) << name;
   }
 }
 
