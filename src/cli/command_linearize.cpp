@@ -38,13 +38,6 @@ const char* const kHelp =
     "analytic poles and the machine's eigenvalues on a pole-zero map, --bode the two\n"
     "sets of frequency responses on a Bode plot (gnuplot).\n";
 
-const char* classify(const std::complex<double>& e, double w_diff, double mean_rate) {
-  if (std::abs(e) < 1e-6) return "zero (bookkeeping state or rigid rotation)";
-  if (std::abs(std::abs(e.imag()) - w_diff) < 1e-4 * w_diff && std::abs(e.real()) < 1e-2 * w_diff)
-    return "reducers against one another";
-  if (std::abs(e.imag()) < 1e-9 && std::abs(e.real() - mean_rate) < 1e-3 * std::abs(mean_rate)) return "mean line pressure";
-  return "other";
-}
 }  // namespace
 
 int run_linearize(int argc, char** argv) {
@@ -75,9 +68,7 @@ int run_linearize(int argc, char** argv) {
   const char* reference_name = lin.position_input ? "closed position loop" : "closed-loop F";
   const auto analytic = analysis::poles(reference.F);
   const auto id = simulation::identify_modes(lin.eigenvalues, analytic);
-  const double w_diff = std::sqrt(params.axis.K_G / params.axis.J_m);
-  const auto ld = hydraulics::linearize(params.drive, params.calibration_rate);
-  const double mean_rate = -2.0 * ld.valve_slope / (params.drive.line.volume / params.drive.line.bulk_modulus);
+  const simulation::ExtraModeKinds kinds = simulation::extra_mode_kinds(params);
   double worst = 0.0;
   for (double e : id.relative_error) worst = std::max(worst, e);
   const simulation::FrequencyResponseComparison fr =
@@ -140,7 +131,7 @@ int run_linearize(int argc, char** argv) {
     w.key("extra").begin_array();
     for (const auto& e : id.extra)
       w.begin_object().key("eigenvalue").begin_array().value(e.real()).value(e.imag()).end_array()
-          .field("kind", classify(e, w_diff, mean_rate)).end_object();
+          .field("kind", simulation::classify_extra_mode(e, kinds)).end_object();
     w.end_array().end_object();
     return kExitOk;
   }
@@ -157,7 +148,7 @@ int run_linearize(int argc, char** argv) {
               input_name.c_str(), fr.worst_relative_difference[0], fr.worst_relative_difference[1],
               fr.worst_relative_difference[2]);
   std::printf("extra machine modes:\n");
-  for (const auto& e : id.extra) std::printf("%13.5E %13.5E  %s\n", e.real(), e.imag(), classify(e, w_diff, mean_rate));
+  for (const auto& e : id.extra) std::printf("%13.5E %13.5E  %s\n", e.real(), e.imag(), simulation::classify_extra_mode(e, kinds));
   return kExitOk;
 }
 

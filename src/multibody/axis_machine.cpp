@@ -18,8 +18,9 @@ constexpr std::array<int, 4> kCountertorqueSign = {+1, +1, -1, -1};
 struct View {
   double t;
   const double* y;
+  InputOffsets du{};  ///< zero but in linearize's input perturbations
 };
-View view(const SimTK::State& s) { return {s.getTime(), &s.getY()[0]}; }
+View view(const SimTK::State& s) { return {s.getTime(), &s.getY()[0], {}}; }
 enum Z { kPA = 0, kPB, kXM, kXM1, kCommandAngle, kHydraulicWork, kDissipated, kExternalWork, kThroughput, kValve, kLimitedRate, kZCount };
 /// The Z states' table, in enum order: name, unit and characteristic size (the
 /// absolute tolerance at rtol 1e-7). Pressures 1 Pa; the rate-loop networks 1e-6
@@ -169,10 +170,10 @@ struct AxisMachine::Impl {
     const double t = s.t;
     double r = 0.0;
     if (in.position_command) {
-      r = p.options.position_gain * (in.position_command(t) - position_feedback(s));
+      r = p.options.position_gain * (in.position_command(t) + s.du.command - position_feedback(s));
       if (in.position_rate) r += in.position_rate(t);
-    } else if (in.rate_command) {
-      r = in.rate_command(t);
+    } else {
+      r = (in.rate_command ? in.rate_command(t) : 0.0) + s.du.command;
     }
     if (p.options.rate_limit > 0.0) r = std::clamp(r, -p.options.rate_limit, p.options.rate_limit);
     return r;
@@ -226,7 +227,7 @@ struct AxisMachine::Impl {
   }
   double mesh_elastic(int k, const View& s) const { return drivetrain::mesh_elastic_torque(mesh, deflection(k, s)); }
   double mesh_energy(int k, const View& s) const { return drivetrain::mesh_energy(mesh, deflection(k, s)); }
-  double wind(const View& s) const { return in.wind_torque ? in.wind_torque(s.t) : 0.0; }
+  double wind(const View& s) const { return (in.wind_torque ? in.wind_torque(s.t) : 0.0) + s.du.wind_torque; }
   // The governing equations, written once over a View: the Simbody force element and
   // subsystem below are thin adapters over these, and derivative() calls them directly.
 
@@ -592,7 +593,7 @@ MachineSample AxisMachine::sample(const SimTK::State& state) const { return samp
 
 MachineSample AxisMachine::sample(double t, const double* y) const {
   const Impl& m = *impl_;
-  const View s{t, y};
+  const View s{t, y, {}};
   MachineSample o;
   const double* z = m.z(s);
   o.time = t;
@@ -635,7 +636,7 @@ void AxisMachine::roots(const SimTK::State& state, double* g) const { roots(stat
 
 void AxisMachine::roots(double t, const double* y, double* g) const {
   const Impl& m = *impl_;
-  const View s{t, y};
+  const View s{t, y, {}};
   int n = 0;  // state variables only: no realization needed
   for (const RootInfo& r : m.root_table) {
     switch (r.kind) {
@@ -652,9 +653,11 @@ void AxisMachine::roots(double t, const double* y, double* g) const {
 
 int AxisMachine::state_size() const { return impl_->n_y; }
 
-void AxisMachine::derivative(double t, const double* y, double* ydot) const {
+void AxisMachine::derivative(double t, const double* y, double* ydot) const { derivative(t, y, ydot, InputOffsets{}); }
+
+void AxisMachine::derivative(double t, const double* y, double* ydot, const InputOffsets& offsets) const {
   const Impl& m = *impl_;
-  const View s{t, y};
+  const View s{t, y, offsets};
   // q' = u for every pin: each body's q takes the rate of its own u.
   for (std::size_t b = 1; b < m.q_index.size(); ++b) ydot[m.q_index[b]] = y[m.u_index[b]];
   std::array<double, kMaxMobilities> f{};

@@ -111,6 +111,14 @@ struct MachineInputs {
   std::function<double(double)> wind_torque;       ///< N m on the bullgear
 };
 
+/// Additive offsets on the inputs at one evaluation, beside the state (as a Drake
+/// Context carries inputs beside the state): linearize perturbs them on one machine
+/// to get the input matrices. Zero in every integration.
+struct InputOffsets {
+  double command = 0.0;      ///< on the rate command (motor rad/s) or, with a position loop, the position command (motor rad)
+  double wind_torque = 0.0;  ///< N m on the bullgear (motor shaft)
+};
+
 /// What a user reads off one instant.
 struct MachineSample {
   double time = 0.0;
@@ -186,6 +194,8 @@ class AxisMachine {
   /// system().realize(s, Stage::Acceleration) followed by s.getYDot() to rounding
   /// (tested for every option), at a fraction of the cost.
   void derivative(double t, const double* y, double* ydot) const;
+  /// The same with offsets on the inputs (linearize's B columns).
+  void derivative(double t, const double* y, double* ydot, const InputOffsets& offsets) const;
   /// Root functions for event location, one entry of root_table() each, in its
   /// order: mesh contact margins (4, when backlash is on), the valve saturation
   /// margin |i| - limit, the relief margins P_A - P_relief, P_B - P_relief (when a

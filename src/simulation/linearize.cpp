@@ -56,27 +56,21 @@ MachineLinearization linearize_machine(const multibody::AxisMachine& machine, do
     L.A.col(j) = (fp - fm) / (2.0 * h);
     L.C.col(j) = (outputs(yp) - outputs(ym)) / (2.0 * h);
   }
-  // B: the same machine with the command offset by +-h (a second machine has its own
-  // System, so its derivative is taken on the direct path).
-  const multibody::MachineInputs& in = machine.inputs();
-  L.position_input = static_cast<bool>(in.position_command);
-  const double h = 1e-4;  // motor rad/s or rad: the command enters linearly (short of a rate limit)
-  auto offset = [&](double d) {
-    multibody::MachineInputs o = in;
-    if (L.position_input) {
-      auto pc = in.position_command;
-      o.position_command = [pc, d](double x) { return pc(x) + d; };
-    } else {
-      auto rc = in.rate_command;
-      o.rate_command = [rc, d](double x) { return (rc ? rc(x) : 0.0) + d; };
-    }
-    return multibody::AxisMachine(machine.parameters(), o);
+  // B: the inputs offset by +-h on this machine (multibody::InputOffsets, beside the
+  // state); the inputs enter linearly short of a limit, so the step only needs to
+  // be far above rounding.
+  L.position_input = static_cast<bool>(machine.inputs().position_command);
+  auto input_column = [&](double h, auto set) {
+    multibody::InputOffsets plus, minus;
+    set(plus, h);
+    set(minus, -h);
+    Eigen::VectorXd dp(n), dm(n);
+    machine.derivative(t, y.data(), dp.data(), plus);
+    machine.derivative(t, y.data(), dm.data(), minus);
+    return Eigen::VectorXd((dp - dm) / (2.0 * h));
   };
-  const multibody::AxisMachine plus = offset(h), minus = offset(-h);
-  Eigen::VectorXd dp(n), dm(n);
-  plus.derivative(t, y.data(), dp.data());
-  minus.derivative(t, y.data(), dm.data());
-  L.B = (dp - dm) / (2.0 * h);
+  L.B = input_column(1e-4, [](multibody::InputOffsets& o, double d) { o.command = d; });   // motor rad/s or rad
+  L.B_wind = input_column(1e-2, [](multibody::InputOffsets& o, double d) { o.wind_torque = d; });  // N m at the bullgear
   Eigen::EigenSolver<Eigen::MatrixXd> es(L.A, false);
   for (Eigen::Index i = 0; i < n; ++i) L.eigenvalues.push_back(es.eigenvalues()(i));
   return L;
@@ -148,6 +142,22 @@ FrequencyResponseComparison compare_frequency_response(const MachineLinearizatio
     c.worst_relative_difference[k] = peak > 0.0 ? worst / peak : worst;
   }
   return c;
+}
+
+ExtraModeKinds extra_mode_kinds(const multibody::MachineParameters& p) {
+  ExtraModeKinds k;
+  k.reducer_frequency = std::sqrt(p.axis.K_G / p.axis.J_m);
+  const hydraulics::LinearizedDrive ld = hydraulics::linearize(p.drive, p.calibration_rate);
+  k.mean_pressure_rate = -2.0 * ld.valve_slope / (p.drive.line.volume / p.drive.line.bulk_modulus);
+  return k;
+}
+
+const char* classify_extra_mode(const std::complex<double>& e, const ExtraModeKinds& k) {
+  const double w = k.reducer_frequency, r = k.mean_pressure_rate;
+  if (std::abs(e) < 1e-6) return "zero (bookkeeping state or rigid rotation)";
+  if (std::abs(std::abs(e.imag()) - w) < 1e-4 * w && std::abs(e.real()) < 1e-2 * w) return "reducers against one another";
+  if (std::abs(e.imag()) < 1e-9 && std::abs(e.real() - r) < 1e-3 * std::abs(r)) return "mean line pressure";
+  return "other";
 }
 
 ModeIdentification identify_modes(const std::vector<std::complex<double>>& machine,

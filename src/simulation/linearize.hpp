@@ -28,6 +28,8 @@ struct MachineLinearization {
   /// position loop, the position command (motor rad).
   Eigen::VectorXd B;
   bool position_input = false;  ///< true: B is for the position command
+  /// df/dw for an additive wind torque w on the bullgear (N m at the motor shaft).
+  Eigen::VectorXd B_wind;
   /// Outputs by y, one row each: tachometer, encoder rate, autocollimator rate
   /// (motor rad/s), in the order of linear::Output.
   Eigen::MatrixXd C;
@@ -69,6 +71,19 @@ struct ModeIdentification {
   std::vector<double> relative_error;                 ///< |machine - analytic| / max(|analytic|, 1)
   std::vector<std::complex<double>> extra;            ///< machine eigenvalues with no analytic counterpart
 };
+/// What the machine's extra modes (those the lumped model has no room for) look like:
+/// the reducers moving against one another at +-j sqrt(K_G/J_m), and the mean line
+/// pressure, a real mode at -k_e/C_l (twice the valve slope over one line's compliance).
+struct ExtraModeKinds {
+  double reducer_frequency = 0.0;   ///< sqrt(K_G/J_m), rad/s
+  double mean_pressure_rate = 0.0;  ///< -k_e/C_l, 1/s
+};
+ExtraModeKinds extra_mode_kinds(const multibody::MachineParameters& p);
+/// "zero (bookkeeping state or rigid rotation)", "reducers against one another",
+/// "mean line pressure" or "other" (a mode the lumped model does not have, e.g. from
+/// an open mesh or the sqrt orifice away from the report's assumptions).
+const char* classify_extra_mode(const std::complex<double>& eigenvalue, const ExtraModeKinds& kinds);
+
 /// Pairs each analytic pole with the nearest unused machine eigenvalue.
 ModeIdentification identify_modes(const std::vector<std::complex<double>>& machine,
                                   const std::vector<std::complex<double>>& analytic);

@@ -5,6 +5,7 @@
 #include <Eigen/Dense>
 #include <atomic>
 #include <cmath>
+#include <map>
 #include <cstdio>
 #include <tuple>
 
@@ -410,11 +411,17 @@ simulation::MachineLinearization linearized_after(const multibody::MachineParame
   EXPECT_TRUE(res.completed) << res.stop_reason;
   return simulation::linearize_machine(machine, res.end_time, res.final_y);
 }
-/// ... of a steady slow slew (0.5 motor rad/s).
+/// ... of a steady slow slew (0.5 motor rad/s), computed once per test binary for
+/// each axis and option set (several tests read the same linearization).
 simulation::MachineLinearization linearized_in_slow_slew(const multibody::MachineParameters& params) {
+  static std::map<std::string, simulation::MachineLinearization> cache;
+  const auto& o = params.options;
+  const std::string key = params.axis.name + "/" + std::to_string(o.linearized_orifice) + std::to_string(o.backlash) +
+                          std::to_string(o.leakage) + std::to_string(o.housing_acceleration) + std::to_string(o.contact_damping_ratio);
+  if (const auto it = cache.find(key); it != cache.end()) return it->second;
   multibody::MachineInputs in;
   in.rate_command = [](double) { return 0.5; };
-  return linearized_after(params, in);
+  return cache[key] = linearized_after(params, in);
 }
 }  // namespace
 
@@ -426,6 +433,19 @@ TEST(AxisMachine, LinearizationReproducesTheAnalyticPolesAndNamesTheExtraModes) 
     const auto analytic = analysis::poles(linear::build_closed_loop(params.axis).F);
     const auto id = simulation::identify_modes(lin.eigenvalues, analytic);
     ASSERT_EQ(id.matched_machine.size(), analytic.size());
+    // The wind input (offset on one machine, multibody::InputOffsets): a torque on the
+    // bullgear alone, whose pin has inertia J_B (M is diagonal: pins to ground), so
+    // df/dw is 1/J_B on its rate and zero elsewhere, but for the external-work
+    // accumulator, whose rate w u_B grows by u_B: in the steady slew of 0.5 motor rad/s
+    // the type-0 loop runs at 0.976 of that (README), to the 3 digits of that figure.
+    // (The input is linear: the other entries agree to rounding, below 1e-12 of 1/J_B.)
+    const multibody::AxisMachine probe(params, {});
+    const auto& st = probe.state_table();
+    for (std::size_t i = 0; i < st.size(); ++i) {
+      const double b = lin.B_wind(static_cast<Eigen::Index>(i));
+      if (st[i].name == "external work") EXPECT_NEAR(b, 0.976 * 0.5, 1e-3) << name;
+      else EXPECT_NEAR(b, st[i].name == "u bullgear" ? 1.0 / params.axis.J_B : 0.0, 1e-12 / params.axis.J_B) << name << " " << st[i].name;
+    }
     for (std::size_t i = 0; i < analytic.size(); ++i)
       // measured: worst 1.1e-9 (70-m EL), 4.3e-9 (64-m AZ)
       EXPECT_LT(id.relative_error[i], 3e-8) << name << " analytic pole " << analytic[i] << " machine " << id.matched_machine[i];
