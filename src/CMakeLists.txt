@@ -32,6 +32,8 @@ target_link_libraries(antservo_linear PUBLIC Eigen3::Eigen yaml-cpp)
 add_library(antservo_physics STATIC
   hydraulics/fluid_power.cpp
   hydraulics/calibration.cpp
+  hydraulics/drive.cpp
+  control/rate_loop_controller.cpp
   drivetrain/gear_mesh.cpp
 )
 target_include_directories(antservo_physics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -11,6 +11,8 @@ add_executable(antservo_tests
   cli/test_cli_input_safety.cpp
   io/test_io.cpp
   hydraulics/test_fluid_power.cpp
+  hydraulics/test_drive.cpp
+  control/test_rate_loop_controller.cpp
   drivetrain/test_gear_mesh.cpp
 )
 target_link_libraries(antservo_tests PRIVATE antservo_linear antservo_physics GTest::gtest)

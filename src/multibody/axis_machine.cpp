@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "control/rate_loop_controller.hpp"
+#include "hydraulics/drive.hpp"
 #include "hydraulics/fluid_power.hpp"
 #include "model/yaml_util.hpp"
 
@@ -71,13 +73,28 @@ struct AxisMachine::Impl {
   SimTK::SubsystemIndex control_index;
   std::vector<RootInfo> root_table;
   std::vector<StateInfo> state_table;
+  // The physics parts, plain classes without Simbody (hydraulics/drive.hpp,
+  // control/rate_loop_controller.hpp): this struct is the plumbing between them.
+  hydraulics::HydraulicDrive drive;
+  control::RateLoopController controller;
+  control::CommandShaper shaper;
   // derived
   drivetrain::GearMesh mesh;
-  double T_ct = 0.0, K_q = 0.0, k_e = 0.0, P_mid = 0.0, V = 0.0;
+  double T_ct = 0.0, P_mid = 0.0, V = 0.0;
   hydraulics::LineParameters line;
 
+  static control::RateLoopGains gains(const linear::LumpedAxis& ax) {
+    return {ax.K_r, ax.omega_m, ax.rate_loop.forward_zero, ax.rate_loop.forward_pole, ax.rate_loop.feedback_zero, ax.rate_loop.feedback_pole};
+  }
   Impl(const MachineParameters& params, MachineInputs inputs)
-      : p(params), in(std::move(inputs)), matter(system), forces(system) {}
+      : p(params),
+        in(std::move(inputs)),
+        matter(system),
+        forces(system),
+        drive(params.drive, params.calibration_rate,
+              {params.options.linearized_orifice, params.options.leakage, params.options.valve_bandwidth_hz}),
+        controller(gains(params.axis), drive.displacement(), drive.flow_gain()),
+        shaper({params.options.position_gain, params.options.rate_limit, params.options.accel_limit, params.options.accel_tracking_rate}) {}
 
   const double* z(const View& s) const { return s.y + z_start; }
   // Each pin's q and u index in the system's state, found once: MobilizedBody::getOneQ
@@ -164,60 +181,29 @@ struct AxisMachine::Impl {
     return p.options.position_sensor == MachineOptions::PositionSensor::Autocollimator ? autocollimator_angle(s)
                                                                                         : encoder_angle(s);
   }
-  /// The rate the command asks for before the acceleration limit: the rate command,
-  /// or the position loop's output with its feed-forward; clamped to the rate limit.
+  /// The rate the command asks for before the acceleration limit (control::CommandShaper).
   double desired_rate(const View& s) const {
     const double t = s.t;
-    double r = 0.0;
-    if (in.position_command) {
-      r = p.options.position_gain * (in.position_command(t) + s.du.command - position_feedback(s));
-      if (in.position_rate) r += in.position_rate(t);
-    } else {
-      r = (in.rate_command ? in.rate_command(t) : 0.0) + s.du.command;
-    }
-    if (p.options.rate_limit > 0.0) r = std::clamp(r, -p.options.rate_limit, p.options.rate_limit);
-    return r;
+    if (in.position_command)
+      return shaper.desired_rate_position(in.position_command(t) + s.du.command, in.position_rate ? in.position_rate(t) : 0.0,
+                                          position_feedback(s));
+    return shaper.desired_rate((in.rate_command ? in.rate_command(t) : 0.0) + s.du.command);
   }
-  /// The rate command the loop acts on: the desired rate, or with an acceleration
-  /// limit the limiter's state r_l, r_l' = clamp(w_a (r_desired - r_l), -a, a).
-  double rate_command(const View& s) const { return p.options.accel_limit > 0.0 ? z(s)[kLimitedRate] : desired_rate(s); }
-  /// The limiter's unclamped slope w_a (r_desired - r_l), motor rad/s^2.
-  double limiter_demand(const View& s) const {
-    return p.options.accel_tracking_rate * (desired_rate(s) - z(s)[kLimitedRate]);
-  }
-  /// The rate loop's input r: the commanded rate times the feedback network's DC gain
-  /// B(0) = feedback_zero/feedback_pole, so that a commanded rate is the steady rate
-  /// up to the type-0 loop's finite DC gain (0.976 of it on the Table 5 axes).
-  double loop_input(double commanded_rate) const {
-    return commanded_rate * p.axis.rate_loop.feedback_zero / p.axis.rate_loop.feedback_pole;
-  }
-  /// Valve current demand from the rate loop: omega_m^2 u = K_r (r - x3) + xM + xM+1, i = u V / K_q.
-  double current_demand(double r, double tach, const double* zz) const {
-    const auto& ax = p.axis;
-    const double drive = ax.K_r * (r - tach) + zz[kXM] + zz[kXM1];
-    return drive / (ax.omega_m * ax.omega_m) * V / K_q;
-  }
+  /// The rate command the loop acts on: the desired rate, or the limiter's state r_l.
+  double rate_command(const View& s) const { return shaper.limits_acceleration() ? z(s)[kLimitedRate] : desired_rate(s); }
+  double limiter_demand(const View& s) const { return shaper.limiter_demand(desired_rate(s), z(s)[kLimitedRate]); }
   double current_demand(const View& s) const {
-    return current_demand(loop_input(rate_command(s)), tachometer(s), z(s));
+    const double* zz = z(s);
+    return controller.current_demand(controller.loop_input(rate_command(s)), tachometer(s), zz[kXM], zz[kXM1]);
   }
-  /// The current the valve acts on: the limited demand, or the spool state of a
-  /// first-order valve when a bandwidth is set.
-  double valve_current(const View& s) const {
-    if (p.options.valve_bandwidth_hz > 0.0) return z(s)[kValve];
-    return hydraulics::limit_current(current_demand(s), p.drive.valve.current_limit);
-  }
+  /// The current the valve acts on: the limited demand, or the spool state.
+  double valve_current(const View& s) const { return drive.has_spool() ? z(s)[kValve] : drive.limit(current_demand(s)); }
   /// Countertorque on reducer k: +-P_ct V_ct, or the torque-bias profile of the drive's load share.
   double countertorque(int k, const View& s) const {
     if (!p.options.torque_bias) return kCountertorqueSign[k] * T_ct;
     const double* zz = z(s);
     const double share = hydraulics::motor_torque(V / kReducers, zz[kPA], zz[kPB]);
     return kCountertorqueSign[k] * drivetrain::torque_bias(p.options.torque_bias_profile, share);
-  }
-  hydraulics::PortFlows valve_flows(double current, double PA, double PB) const {
-    const double i = hydraulics::limit_current(current, p.drive.valve.current_limit);
-    if (p.options.linearized_orifice)
-      return {K_q * i - k_e * (PA - P_mid), -K_q * i - k_e * (PB - P_mid)};
-    return hydraulics::servovalve_flows(p.drive.valve, i, PA, PB);
   }
   double deflection(int k, const View& s) const { return mq(reducers[k], s) + housing_q(s) - q(bull, s); }
   double deflection_rate(int k, const View& s) const { return mu(reducers[k], s) + housing_u(s) - u(bull, s); }
@@ -291,21 +277,18 @@ struct AxisMachine::Impl {
     const auto& ax = p.axis;
     const double* zz = z(s);
     // The command, the tachometer and the valve demand once per evaluation.
-    const double commanded = rate_command(s), tach = tachometer(s), r = loop_input(commanded);
-    const double limited = hydraulics::limit_current(current_demand(r, tach, zz), p.drive.valve.current_limit);
-    const double wv = 2.0 * SimTK::Pi * p.options.valve_bandwidth_hz;
-    const double i = wv > 0.0 ? zz[kValve] : limited;
-    const hydraulics::PortFlows flows = valve_flows(i, zz[kPA], zz[kPB]);
-    zd[kValve] = wv > 0.0 ? wv * (limited - zz[kValve]) : 0.0;
-    const hydraulics::PressureRates pr = hydraulics::line_pressure_rates(line, V, flows, tach, zz[kPA], zz[kPB]);
+    const double commanded = rate_command(s), tach = tachometer(s), r = controller.loop_input(commanded);
+    const double limited = drive.limit(controller.current_demand(r, tach, zz[kXM], zz[kXM1]));
+    const double i = drive.has_spool() ? zz[kValve] : limited;
+    zd[kValve] = drive.spool_rate(limited, zz[kValve]);
+    const hydraulics::PressureRates pr = drive.pressure_rates(i, tach, zz[kPA], zz[kPB]);
     zd[kPA] = pr.dP_A;
     zd[kPB] = pr.dP_B;
-    const auto& rl = ax.rate_loop;
-    zd[kXM] = -ax.K_r * (rl.feedback_zero - rl.feedback_pole) * tach - rl.feedback_pole * zz[kXM];
-    zd[kXM1] = (rl.forward_zero - rl.forward_pole) * (ax.K_r * (r - tach) + zz[kXM]) - rl.forward_pole * zz[kXM1];
+    const control::RateLoopController::NetworkRates nr = controller.network_rates(r, tach, zz[kXM], zz[kXM1]);
+    zd[kXM] = nr.xM;
+    zd[kXM1] = nr.xM1;
     zd[kCommandAngle] = in.position_command ? 0.0 : commanded;
-    const double a = p.options.accel_limit;
-    zd[kLimitedRate] = a > 0.0 ? std::clamp(limiter_demand(s), -a, a) : 0.0;
+    zd[kLimitedRate] = shaper.limiter_rate(desired_rate(s), zz[kLimitedRate]);
     // Power bookkeeping.
     const double Th = hydraulics::motor_torque(V / kReducers, zz[kPA], zz[kPB]);
     const double wind_power = wind(s) * u(bull, s);
@@ -459,13 +442,9 @@ AxisMachine::AxisMachine(const MachineParameters& params, MachineInputs inputs)
                               "a countertorque pressure at most the supply pressure " + model::value_text(m.p.drive.valve.P_S) +
                                   " Pa (the countertorque motors are fed from the supply through a regulator)"}},
                             "MachineParameters");
-  m.V = m.p.drive.displacement;
-  m.line = m.p.drive.line;
-  if (!o.leakage) m.line.leakage = 0.0;
-  const hydraulics::LinearizedDrive lin = hydraulics::linearize(m.p.drive, m.p.calibration_rate);
-  m.K_q = lin.K_q;
-  m.k_e = 2.0 * lin.valve_slope;
-  m.P_mid = 0.5 * (m.p.drive.valve.P_S + m.p.drive.valve.P_R);
+  m.V = m.drive.displacement();
+  m.line = m.drive.line();
+  m.P_mid = m.drive.mid_pressure();
   m.T_ct = o.countertorque_pressure * o.countertorque_displacement;
   m.mesh.stiffness = ax.K_G / kReducers;
   m.mesh.clearance = o.backlash ? o.clearance : 0.0;

@@ -1,0 +1,54 @@
+// The hydraulic drive alone (no Simbody), against the closed forms of its
+// linearization (calibration.hpp): the load pressure P_L = P_A - P_B obeys
+//   (C_l/2) P_L' = K_q i - (k_e/2 + C_L) P_L - V w,
+// and the mean pressure is a first-order mode at -k_e/C_l about (P_S + P_R)/2.
+#include <gtest/gtest.h>
+
+#include "hydraulics/drive.hpp"
+#include "model/model_loader.hpp"
+
+using namespace antservo::hydraulics;
+
+namespace {
+PhysicalDrive calibrated() {
+  const auto m = antservo::model::load_model("dsn70m-elevation");
+  return calibrate(m.J_m, m.omega_m, m.D_over_C, DriveDesign{});
+}
+}  // namespace
+
+TEST(HydraulicDrive, LinearizedValveObeysTheLoadPressureEquation) {
+  const PhysicalDrive d = calibrated();
+  const double w0 = DriveDesign{}.operating_motor_rate;
+  const HydraulicDrive drive(d, w0, {true, true, 0.0});
+  const LinearizedDrive lin = linearize(d, w0);
+  const double C_l = d.line.volume / d.line.bulk_modulus, Pm = drive.mid_pressure();
+  for (double i : {0.0, 1e-4, -3e-3}) {
+    for (double w : {0.0, 2.0, -50.0}) {
+      const double PA = Pm + 2e5, PB = Pm - 5e5, PL = PA - PB;
+      const PressureRates r = drive.pressure_rates(i, w, PA, PB);
+      const double expected = (lin.K_q * i - (lin.valve_slope + d.line.leakage) * PL - d.displacement * w) / (C_l / 2.0);
+      EXPECT_NEAR(r.dP_A - r.dP_B, expected, 1e-9 * (std::abs(expected) + 1e3)) << i << " " << w;
+      // mean pressure: (P_A + P_B)/2 relaxes at -k_e / C_l towards P_mid (k_e = 2 valve_slope)
+      const double mean_rate = 0.5 * (r.dP_A + r.dP_B), mean_dev = 0.5 * (PA + PB) - Pm;
+      EXPECT_NEAR(mean_rate, -2.0 * lin.valve_slope / C_l * mean_dev, 1e-9 * std::abs(mean_rate) + 1e-6);
+    }
+  }
+  // The current is clamped at the limit before the valve.
+  EXPECT_EQ(drive.valve_flows(10.0, Pm, Pm).Q_A, drive.valve_flows(d.valve.current_limit, Pm, Pm).Q_A);
+}
+
+TEST(HydraulicDrive, SwitchesSelectTheValveLeakageAndSpool) {
+  const PhysicalDrive d = calibrated();
+  const HydraulicDrive sq(d, 2.0, {false, false, 50.0});
+  const double PA = 9e6, PB = 7e6, i = 2e-3;
+  const PortFlows f = sq.valve_flows(i, PA, PB), g = servovalve_flows(d.valve, i, PA, PB);
+  EXPECT_EQ(f.Q_A, g.Q_A);
+  EXPECT_EQ(f.Q_B, g.Q_B);
+  EXPECT_EQ(sq.line().leakage, 0.0);
+  EXPECT_GT(d.line.leakage, 0.0);
+  EXPECT_DOUBLE_EQ(sq.spool_rate(1e-3, 0.0), 2.0 * M_PI * 50.0 * 1e-3);
+  EXPECT_TRUE(sq.has_spool());
+  const HydraulicDrive ideal(d, 2.0, {true, true, 0.0});
+  EXPECT_EQ(ideal.spool_rate(1e-3, 0.0), 0.0);
+  EXPECT_DOUBLE_EQ(ideal.motor_torque(PA, PB), d.displacement * (PA - PB));
+}
