@@ -64,8 +64,8 @@ add_library(antservo_nonlinear STATIC
   multibody/axis_machine.cpp
   simulation/simulate.cpp
   simulation/scenario.cpp
-  simulation/linearize.cpp
-  simulation/assumption_study.cpp
+  studies/linearize.cpp
+  studies/assumption_study.cpp
   simulation/run_summary.cpp
   simulation/output_table.cpp
 )

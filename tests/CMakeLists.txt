@@ -27,7 +27,7 @@ add_executable(antservo_nonlinear_tests
   simulation/test_axis_machine.cpp
   simulation/test_direct_derivative.cpp
   simulation/test_cvode_integrator.cpp
-  simulation/test_assumption_study.cpp
+  studies/test_assumption_study.cpp
   simulation/test_scenario.cpp
   simulation/test_input_limits.cpp
 )

@@ -1,5 +1,5 @@
 // antservo assumptions: what each of the report's simplifications moves at an
-// operating point (simulation/assumption_study.hpp).
+// operating point (studies/assumption_study.hpp).
 #include <cstdio>
 #include <iostream>
 
@@ -7,7 +7,7 @@
 #include "cli/arguments.hpp"
 #include "cli/commands.hpp"
 #include "report/json_writer.hpp"
-#include "simulation/assumption_study.hpp"
+#include "studies/assumption_study.hpp"
 
 namespace antservo::cli {
 

@@ -13,7 +13,7 @@
 #include "report/gnuplot.hpp"
 #include "report/json_writer.hpp"
 #include "report/octave_export.hpp"
-#include "simulation/linearize.hpp"
+#include "studies/linearize.hpp"
 #include "simulation/scenario.hpp"
 
 namespace antservo::cli {

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "control/rate_loop_controller.hpp"
+#include "drivetrain/power_ledger.hpp"
 #include "hydraulics/drive.hpp"
 #include "hydraulics/fluid_power.hpp"
 #include "model/yaml_util.hpp"
@@ -289,27 +290,23 @@ struct AxisMachine::Impl {
     zd[kXM1] = nr.xM1;
     zd[kCommandAngle] = in.position_command ? 0.0 : commanded;
     zd[kLimitedRate] = shaper.limiter_rate(desired_rate(s), zz[kLimitedRate]);
-    // Power bookkeeping.
+    // Power bookkeeping (drivetrain::PowerLedger).
     const double Th = hydraulics::motor_torque(V / kReducers, zz[kPA], zz[kPB]);
-    const double wind_power = wind(s) * u(bull, s);
-    double hyd = 0.0, ext = wind_power, diss = 0.0, gross = std::abs(wind_power);
+    drivetrain::PowerLedger ledger;
+    ledger.external(wind(s), u(bull, s));
     for (int k = 0; k < kReducers; ++k) {
-      const double wm = mu(motor(k), s), wr = mu(reducers[k], s);
-      hyd += Th * wm;
-      const double Tc = countertorque(k, s);
-      ext += Tc * wr;
-      gross += std::abs(Th * wm) + std::abs(Tc * wr);
-      diss += (mesh_torque(k, s) - mesh_elastic(k, s)) * deflection_rate(k, s);
-      if (has_rotors) diss += (control_torque(k, s) - control_elastic(k, s)) * control_deflection_rate(k, s);
+      ledger.reducer(Th, mu(motor(k), s), countertorque(k, s), mu(reducers[k], s));
+      ledger.dissipation((mesh_torque(k, s) - mesh_elastic(k, s)) * deflection_rate(k, s));
+      if (has_rotors) ledger.dissipation((control_torque(k, s) - control_elastic(k, s)) * control_deflection_rate(k, s));
     }
     for (std::size_t j = 0; j < modes.size(); ++j) {
       const double du = u(modes[j], s) - u(bull, s);
-      diss += ax.D[j] * du * du;
+      ledger.dissipation(ax.D[j] * du * du);
     }
-    zd[kHydraulicWork] = hyd;
-    zd[kDissipated] = diss;
-    zd[kExternalWork] = ext;
-    zd[kThroughput] = gross + diss;
+    zd[kHydraulicWork] = ledger.hydraulic();
+    zd[kDissipated] = ledger.dissipated();
+    zd[kExternalWork] = ledger.external();
+    zd[kThroughput] = ledger.throughput();
   }
 
   // The mass matrix. Every mobilizer is a pin about the one common axis and every

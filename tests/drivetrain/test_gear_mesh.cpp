@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "drivetrain/gear_mesh.hpp"
+#include "drivetrain/power_ledger.hpp"
 
 using namespace antservo::drivetrain;
 
@@ -49,4 +50,22 @@ TEST(GearMesh, ZeroClearanceIsAPermanentlyEngagedSpring) {
   const GearMesh b{100.0, 0.02, 3.0};
   EXPECT_DOUBLE_EQ(mesh_elastic_torque(b, 0.03), 100.0 * 0.02);
   EXPECT_EQ(mesh_elastic_torque(b, 0.005), 0.0);
+}
+
+TEST(PowerLedger, WorkTermsAndThroughput) {
+  // A motor driving (+), one braking (-), wind against the motion, a damper.
+  PowerLedger l;
+  l.motor(10.0, 2.0);
+  l.motor(-4.0, 2.0);
+  l.external(-3.0, 1.0);
+  l.dissipation(5.0);
+  EXPECT_DOUBLE_EQ(l.hydraulic(), 20.0 - 8.0);
+  EXPECT_DOUBLE_EQ(l.external(), -3.0);
+  EXPECT_DOUBLE_EQ(l.dissipated(), 5.0);
+  // gross: every work term by magnitude (a braking motor's work is not netted away), plus dissipation
+  EXPECT_DOUBLE_EQ(l.throughput(), 20.0 + 8.0 + 3.0 + 5.0);
+  l.reducer(10.0, -1.0, 2.0, 3.0);  // a braking motor with its countertorque
+  EXPECT_DOUBLE_EQ(l.hydraulic(), 12.0 - 10.0);
+  EXPECT_DOUBLE_EQ(l.external(), -3.0 + 6.0);
+  EXPECT_DOUBLE_EQ(l.throughput(), 36.0 + 10.0 + 6.0);
 }

@@ -14,7 +14,7 @@
 #include "linear/rate_loop_model.hpp"
 #include "model/model_loader.hpp"
 #include "multibody/axis_machine.hpp"
-#include "simulation/linearize.hpp"
+#include "studies/linearize.hpp"
 #include "simulation/simulate.hpp"
 
 using namespace antservo;

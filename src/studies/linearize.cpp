@@ -1,4 +1,4 @@
-#include "simulation/linearize.hpp"
+#include "studies/linearize.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>

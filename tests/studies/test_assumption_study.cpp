@@ -9,7 +9,7 @@
 #include <string>
 
 #include "analysis/frequency_response.hpp"
-#include "simulation/assumption_study.hpp"
+#include "studies/assumption_study.hpp"
 
 using namespace antservo;
 

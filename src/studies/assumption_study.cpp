@@ -1,4 +1,4 @@
-#include "simulation/assumption_study.hpp"
+#include "studies/assumption_study.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -6,7 +6,7 @@
 #include "analysis/poles_zeros.hpp"
 #include "linear/rate_loop_model.hpp"
 #include "model/units.hpp"
-#include "simulation/linearize.hpp"
+#include "studies/linearize.hpp"
 
 namespace antservo::simulation {
 
