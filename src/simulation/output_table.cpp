@@ -48,6 +48,8 @@ std::vector<TimeSeriesColumn> make_columns() {
   c.push_back({"wind_torque_axis_Nm", "N m at the axis", "wind torque", [](const Row& r) { return r.sample.wind_torque * r.gear_ratio; }});
   c.push_back({"energy_residual_J", "J", "mechanical energy balance residual since the first row",
                [](const Row& r) { return r.run.energy_residual(r.sample); }});
+  c.push_back({"valve_current_demand_mA", "mA", "the rate loop's current demand before the valve's limit (above the limit: saturated)",
+               [](const Row& r) { return r.sample.valve_current_demand * 1e3; }});
   return c;
 }
 
