@@ -68,6 +68,7 @@ add_library(antservo_nonlinear STATIC
   studies/assumption_study.cpp
   simulation/run_summary.cpp
   simulation/output_table.cpp
+  simulation/drive_figures.cpp
 )
 target_include_directories(antservo_nonlinear PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${Simbody_INCLUDE_DIR})
 target_link_libraries(antservo_nonlinear PUBLIC antservo_physics antservo_linear antservo_cvode ${Simbody_LIBRARIES})

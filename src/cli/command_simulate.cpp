@@ -12,6 +12,7 @@
 #include "model/units.hpp"
 #include "report/gnuplot.hpp"
 #include "report/json_writer.hpp"
+#include "simulation/drive_figures.hpp"
 #include "simulation/output_table.hpp"
 #include "simulation/run_summary.hpp"
 #include "simulation/scenario.hpp"
@@ -22,7 +23,7 @@ namespace {
 const char* const kHelp =
     "usage: antservo simulate SCENARIO.yaml [--set KEY=VALUE]... [--out DIR]\n"
     "                         [--integrator cvode|simbody-rkm|simbody-cpodes]\n"
-    "                         [--derivative direct|simbody-realize]\n\n"
+    "                         [--derivative direct|simbody-realize] [--describe]\n\n"
     "Runs the nonlinear machine (Simbody bodies, hydraulic and gear-mesh force elements,\n"
     "integrated by SUNDIALS CVODE with event location, or by a Simbody integrator) over\n"
     "a scenario (config/scenarios/*.yaml) and writes to DIR (default out/<scenario name>):\n"
@@ -40,6 +41,8 @@ const char* const kHelp =
     "  --set KEY=VALUE      override a scenario key (dotted, VALUE as YAML)\n"
     "  --out DIR            output folder\n"
     "  --integrator I       override the scenario's integrator\n"
+    "  --describe           print the drive's numbers (supply, volumes, valve, leakage,\n"
+    "                       torque, accelerations) with their sources, and do not run\n"
     "  --derivative D       CVODE's right-hand side: direct (default: the force code with\n"
     "                       Simbody's constant M^-1) or simbody-realize (a Simbody\n"
     "                       realization per evaluation); the two agree to rounding\n";
@@ -47,7 +50,7 @@ const char* const kHelp =
 }  // namespace
 
 int run_simulate(int argc, char** argv) {
-  const Arguments args = parse(argc, argv, 2, {"--set", "--out", "--integrator", "--derivative"});
+  const Arguments args = parse(argc, argv, 2, {"--set", "--out", "--integrator", "--derivative"}, {"--describe"});
   if (args.help) {
     std::cout << kHelp;
     return kExitOk;
@@ -63,6 +66,13 @@ int run_simulate(int argc, char** argv) {
     }
   }
   const multibody::MachineParameters params = simulation::machine_parameters(sc);
+  const std::vector<simulation::DriveFigure> drive = simulation::drive_figures(sc.drive, params);
+  if (args.flags.count("--describe")) {  // the drive's numbers and their sources; no run
+    std::printf("%s: drive of %s (calibrated to omega_m = %.4g rad/s, D/C = %.4g 1/s)\n", sc.name.c_str(), sc.model.name.c_str(),
+                sc.model.omega_m, sc.model.D_over_C);
+    for (const auto& f : drive) std::printf("  %-38s %14.6g  %s\n", f.key.c_str(), f.value, f.source.c_str());
+    return kExitOk;
+  }
   const multibody::AxisMachine machine(params, sc.inputs());
   // The default folder is one safe path component under out/ (the loader checks the name).
   const std::string dir = output_path_option(args, "--out", "out/" + sc.name);
@@ -136,6 +146,11 @@ int run_simulate(int argc, char** argv) {
       else if (f.kind == simulation::SummaryField::Kind::Boolean) w.value(*v != 0.0);
       else w.value(*v);
     }
+    w.key("drive").begin_object();  // every derived drive number with its source (simulation/drive_figures.hpp)
+    for (const auto& f : drive) {
+      w.key(f.key).begin_object().field("value", f.value).field("source", f.source).end_object();
+    }
+    w.end_object();
     w.key("integrator_statistics").begin_object();
     w.field("steps", res.stats.steps).field("rhs_evaluations", res.stats.rhs_evaluations);
     w.field("jacobian_evaluations", res.stats.jacobian_evaluations).field("error_test_failures", res.stats.error_test_failures);

@@ -1,5 +1,6 @@
 #include "hydraulics/calibration.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace antservo::hydraulics {
@@ -26,6 +27,7 @@ model::ValidationIssues DriveDesign::validate() const {
   if (std::isfinite(operating_motor_rate) && std::isfinite(max_motor_rate) && operating_motor_rate > max_motor_rate)
     out.push_back({"operating_rate", model::value_text(operating_motor_rate) + " rad/s",
                    "a calibration rate at most the maximum rate " + model::value_text(max_motor_rate) + " rad/s"});
+  check_range(out, "valve_damping_share", valve_damping_share, 0.0, 1.0, "share of D from the valve (0: use operating_rate)");
   check_range(out, "dP_laminar_fraction", dP_laminar_fraction, 0.0, 0.5, "laminar fraction of the edge drop", true);
   if (relief_pressure != 0.0) {
     check_range(out, "relief_pressure", relief_pressure, P_R, kPressureMax, "relief pressure in Pa (0: none)", true);
@@ -49,15 +51,23 @@ PhysicalDrive calibrate(double J_m, double omega_m, double D_over_C, const Drive
   const double C = V * V / (J_m * omega_m * omega_m);  // load-pressure compliance C_l/2
   const double D = D_over_C * C;
   const double dP = d.P_S - d.P_R;
-  const double valve_slope = V * d.operating_motor_rate / (2.0 * dP);  // k_e/2, k_e = Q0/(2 Delta) = V w0/dP
+  // The calibration point: the valve's slope k_e/2 = V w0 / (2 dP) (k_e = Q0/(2 Delta) = V w0/dP)
+  // is the given share of D, or is taken at the given operating rate.
+  const double w0 = d.valve_damping_share > 0.0 ? d.valve_damping_share * D * 2.0 * dP / V : d.operating_motor_rate;
+  if (d.valve_damping_share > 0.0 && w0 > d.max_motor_rate)
+    throw CalibrationError("a valve share of " + std::to_string(d.valve_damping_share) + " of D needs a calibration rate of " +
+                           std::to_string(w0) + " motor rad/s, above the maximum rate " + std::to_string(d.max_motor_rate) +
+                           ": D/C is too large for this valve");
+  const double valve_slope = V * w0 / (2.0 * dP);
   const double leakage = D - valve_slope;
-  if (leakage < 0.0)
+  if (leakage < -1e-12 * D)
     throw CalibrationError("at the operating motor-shaft rate " + std::to_string(d.operating_motor_rate) +
                            " rad/s the valve's own flow-pressure slope gives D/C = " +
                            std::to_string(valve_slope / C) + " 1/s, above the model's " + std::to_string(D_over_C) +
                            ": choose a lower operating rate");
   PhysicalDrive p;
   p.J_m = J_m;
+  p.calibration_rate = w0;
   p.displacement = V;
   p.valve.P_S = d.P_S;
   p.valve.P_R = d.P_R;
@@ -66,7 +76,7 @@ PhysicalDrive calibrate(double J_m, double omega_m, double D_over_C, const Drive
   p.valve.dP_laminar = d.dP_laminar_fraction * dP / 2.0;
   p.line.bulk_modulus = d.bulk_modulus;
   p.line.volume = 2.0 * C * d.bulk_modulus;
-  p.line.leakage = leakage;
+  p.line.leakage = std::max(0.0, leakage);
   p.line.relief_pressure = d.relief_pressure;
   p.line.relief_conductance = d.relief_conductance;
   return p;

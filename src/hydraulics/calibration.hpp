@@ -42,6 +42,20 @@ struct DriveDesign {
   /// Operating point of the calibration, motor rad/s: 2 rad/s is about 0.004 deg/s
   /// at the axis, a sidereal tracking rate.
   double operating_motor_rate = 2.0;
+  /// The valve's share of D at the calibration point, (0, 1]; 0: not set, the
+  /// calibration point is operating_motor_rate. Hill (1987) derives D "by partial
+  /// differentiation of the valve flow equation with values of P_v and Q_v that
+  /// represent mean operating conditions" and adds that D "may be increased to
+  /// include motor leakage and other equivalent sources of damping": the split
+  /// between the valve and leakage is not given. A critical-center valve's slope
+  /// vanishes at null flow, so at the sidereal tracking rate (the default
+  /// operating_motor_rate, 2 motor rad/s) the valve gives 15 % of D = 1.2 C on the
+  /// 70-m axes and leakage the rest (assumed); a share of 1 reads the report
+  /// literally, the valve alone at the mean flow that gives D (13.5 motor rad/s,
+  /// 0.027 deg/s at the axis). The split sets how fast D/C grows with rate, and so
+  /// where the linear model stops holding: sweep it (scenario key
+  /// drive.valve_damping_share).
+  double valve_damping_share = 0.0;
   double dP_laminar_fraction = 0.01;  ///< laminar region as a fraction of the edge drop (P_S - P_R)/2
   double relief_pressure = 0.0;       ///< Pa; 0 disables the relief valve
   double relief_conductance = 0.0;    ///< m^3/s / Pa
@@ -61,6 +75,9 @@ struct PhysicalDrive {
   LineParameters line;
   double displacement = 0.0;  ///< m^3/rad
   double J_m = 0.0;           ///< kg m^2, the motor-side inertia the calibration used
+  /// Motor rad/s where the linearized valve holds: DriveDesign::operating_motor_rate,
+  /// or the rate at which the valve gives DriveDesign::valve_damping_share of D.
+  double calibration_rate = 0.0;
 };
 
 struct LinearizedDrive {

@@ -422,7 +422,7 @@ MachineParameters machine_parameters(const model::AxisModel& model, const linear
   MachineParameters p;
   p.axis = linear::lump(model, lump_options);
   p.drive = hydraulics::calibrate(model.J_m, model.omega_m, model.D_over_C, design);
-  p.calibration_rate = design.operating_motor_rate;
+  p.calibration_rate = p.drive.calibration_rate;
   p.gear_ratio = model.gear_ratio;
   p.options = options;
   return p;

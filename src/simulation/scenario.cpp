@@ -365,7 +365,7 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
   if (YAML::Node d = root["drive"]; d.IsDefined()) {
     doc.require_map(d, "drive");
     doc.reject_unknown_keys(d, "drive", {"supply_pressure", "return_pressure", "bulk_modulus", "displacement", "max_rate",
-                                         "rated_current", "operating_rate", "relief_pressure"});
+                                         "rated_current", "operating_rate", "valve_damping_share", "relief_pressure"});
     auto pos = [&](const char* key, double& out, double factor) {
       if (YAML::Node n = d[key]; n.IsDefined()) {
         const double v = doc.number(n, std::string("drive.") + key);
@@ -381,6 +381,11 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
     pos("max_rate", dd.max_motor_rate, deg * N);
     pos("rated_current", dd.rated_current, 1.0);
     pos("operating_rate", dd.operating_motor_rate, deg * N);
+    if (YAML::Node n = d["valve_damping_share"]; n.IsDefined()) {
+      if (d["operating_rate"].IsDefined())
+        doc.fail("drive.valve_damping_share", n, "give the calibration point either as operating_rate or as valve_damping_share, not both");
+      pos("valve_damping_share", dd.valve_damping_share, 1.0);
+    }
     if (d["relief_pressure"].IsDefined()) {
       pos("relief_pressure", dd.relief_pressure, psi);
       dd.relief_conductance = 1e-9;  // m^3/s per Pa above the setting (a stiff relief)

@@ -3,6 +3,7 @@
 // checked, every count bounded; each case exits with a clear message naming the
 // file, the key or the option, and writes nothing it should not.
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -234,4 +235,26 @@ TEST(CliSafety, SweepPlotWithAnEmptyColumnIsWritten) {
   const CliRun r = run("sweep " + sc + " --vary damping=0:0.003:2 --out " + out);
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_TRUE(contains(read(out + "/sweep.svg"), "first backlash opening (no data)")) << r.out;
+}
+
+TEST(CliDrive, DescribeAndTheSummarysDriveBlockGiveEveryNumberWithItsSource) {
+  const std::string sc = write_file("drive.yaml", kScenario);
+  const CliRun d = run("simulate " + sc + " --describe");
+  EXPECT_EQ(d.code, 0) << d.out;
+  for (const char* k : {"supply_pressure_psi", "line_volume_m3", "leakage_coefficient_m3_s_Pa", "valve_rated_flow_m3_s",
+                        "motor_torque_at_supply_Nm", "axis_torque_at_supply_Nm", "max_acceleration_deg_s2", "valve_damping_share"})
+    EXPECT_TRUE(contains(d.stdout_text, k)) << k << d.out;
+  EXPECT_TRUE(contains(d.stdout_text, "Merritt")) << d.out;
+  const std::string out = tmp_dir() + "/drive-out";
+  const CliRun r = run("simulate " + sc + " --out " + out + " --set drive.valve_damping_share=0.5");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const YAML::Node drive = YAML::Load(read(out + "/summary.json"))["drive"];
+  EXPECT_DOUBLE_EQ(drive["valve_damping_share"]["value"].as<double>(), 0.5);
+  EXPECT_EQ(drive["valve_damping_share"]["source"].as<std::string>(), "scenario (drive.valve_damping_share)");
+  EXPECT_EQ(drive["leakage_coefficient_m3_s_Pa"]["source"].as<std::string>().rfind("derived: ", 0), 0u);
+  // hand check: V (P_S - P_R) = 3e-5 m^3/rad x 2250 psi = 465.4 N m at the motor shaft
+  EXPECT_NEAR(drive["motor_torque_at_supply_Nm"]["value"].as<double>(), 3e-5 * 2250 * 6894.757293168361, 1e-9);
+  const CliRun both = run("simulate " + sc + " --set drive.valve_damping_share=0.5 --set drive.operating_rate=0.004");
+  EXPECT_EQ(both.code, 3) << both.out;
+  EXPECT_TRUE(contains(both.out, "either as operating_rate or as valve_damping_share")) << both.out;
 }

@@ -94,3 +94,31 @@ TEST(Calibration, RefusesAnOperatingRateWhoseValveSlopeExceedsD) {
   EXPECT_THROW(calibrate(m.J_m, m.omega_m, m.D_over_C, d), CalibrationError);
   EXPECT_THROW(calibrate(-1.0, m.omega_m, m.D_over_C, DriveDesign{}), CalibrationError);
 }
+
+TEST(Calibration, TheValvesShareOfDIsADriveKey) {
+  // k_e/2 = V w0 / (2 (P_S - P_R)) = s D sets the calibration rate w0 = 2 s D (P_S - P_R) / V.
+  const auto m = antservo::model::load_model("dsn70m-elevation");
+  const double C = 3.0e-5 * 3.0e-5 / (m.J_m * m.omega_m * m.omega_m), D = 1.2 * C;
+  for (double s : {0.05, 0.5, 1.0}) {
+    DriveDesign d;
+    d.valve_damping_share = s;
+    const PhysicalDrive p = calibrate(m.J_m, m.omega_m, m.D_over_C, d);
+    EXPECT_NEAR(p.calibration_rate, 2.0 * s * D * (d.P_S - d.P_R) / d.displacement, 1e-12 * p.calibration_rate);
+    const LinearizedDrive L = linearize(p, p.calibration_rate);
+    EXPECT_NEAR(L.valve_slope / L.D, s, 1e-9) << s;  // the laminar region is far below the edge drop
+    EXPECT_NEAR(L.D_over_C, 1.2, 1e-9) << s;
+    EXPECT_NEAR(p.line.leakage, (1.0 - s) * D, 1e-9 * D) << s;
+  }
+  // The report read literally (s = 1): the valve alone at 13.5 motor rad/s, 0.027 deg/s at the axis.
+  DriveDesign lit;
+  lit.valve_damping_share = 1.0;
+  EXPECT_NEAR(calibrate(m.J_m, m.omega_m, m.D_over_C, lit).calibration_rate / 28700.0 * 180.0 / M_PI, 0.0269, 1e-4);
+  // The default split: 15 % valve at the sidereal rate of 2 motor rad/s (README).
+  const PhysicalDrive def = calibrate(m.J_m, m.omega_m, m.D_over_C, DriveDesign{});
+  EXPECT_EQ(def.calibration_rate, 2.0);
+  EXPECT_NEAR(linearize(def, 2.0).valve_slope / linearize(def, 2.0).D, 0.148, 1e-3);
+  DriveDesign too_much;
+  too_much.valve_damping_share = 1.0;
+  too_much.max_motor_rate = 5.0;  // the share would need a rate above the valve's maximum
+  EXPECT_THROW(calibrate(m.J_m, m.omega_m, m.D_over_C, too_much), CalibrationError);
+}

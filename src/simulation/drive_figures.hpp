@@ -1,0 +1,23 @@
+#pragma once
+// Every number of the drive that sets an answer, with its source or "assumed":
+// the physical choices (DriveDesign) and what the calibration derives from them and
+// from the model's omega_m and D/C. Printed by `antservo simulate --describe` and
+// written into summary.json's "drive" block.
+#include <string>
+#include <vector>
+
+#include "hydraulics/calibration.hpp"
+#include "multibody/axis_machine.hpp"
+
+namespace antservo::simulation {
+
+struct DriveFigure {
+  std::string key;     ///< JSON key, unit in the name: "line_volume_m3"
+  double value = 0.0;  ///< in the unit of the key
+  std::string source;  ///< where it comes from: a citation, "assumed: ...", "derived: ...", or "scenario"
+};
+
+/// The figures of the drive of `p`, which `design` was calibrated into.
+std::vector<DriveFigure> drive_figures(const hydraulics::DriveDesign& design, const multibody::MachineParameters& p);
+
+}  // namespace antservo::simulation
