@@ -18,12 +18,15 @@ constexpr int kMaxMobilities = 64;  // room for the mobility forces on the stack
 constexpr std::array<int, 4> kCountertorqueSign = {+1, +1, -1, -1};
 /// The machine's state as the force code reads it: time and the system's Y = (q, u, z),
 /// whether it comes from a SimTK::State or straight from an integrator's vector.
+/// The inputs travel with the state (a Drake Context's inputs): the machine's own
+/// ones, or those of one run (AxisMachine's overloads taking MachineInputs).
 struct View {
   double t;
   const double* y;
+  const MachineInputs* in;
   InputOffsets du{};  ///< zero but in linearize's input perturbations
 };
-View view(const SimTK::State& s) { return {s.getTime(), &s.getY()[0], {}}; }
+View view(const SimTK::State& s, const MachineInputs& in) { return {s.getTime(), &s.getY()[0], &in, {}}; }
 enum Z { kPA = 0, kPB, kXM, kXM1, kCommandAngle, kHydraulicWork, kDissipated, kExternalWork, kThroughput, kValve, kLimitedRate, kZCount };
 /// The Z states' table, in enum order: name, unit and characteristic size (the
 /// absolute tolerance at rtol 1e-7). Pressures 1 Pa; the rate-loop networks 1e-6
@@ -185,6 +188,7 @@ struct AxisMachine::Impl {
   /// The rate the command asks for before the acceleration limit (control::CommandShaper).
   double desired_rate(const View& s) const {
     const double t = s.t;
+    const MachineInputs& in = *s.in;
     if (in.position_command)
       return shaper.desired_rate_position(in.position_command(t) + s.du.command, in.position_rate ? in.position_rate(t) : 0.0,
                                           position_feedback(s));
@@ -214,7 +218,7 @@ struct AxisMachine::Impl {
   }
   double mesh_elastic(int k, const View& s) const { return drivetrain::mesh_elastic_torque(mesh, deflection(k, s)); }
   double mesh_energy(int k, const View& s) const { return drivetrain::mesh_energy(mesh, deflection(k, s)); }
-  double wind(const View& s) const { return (in.wind_torque ? in.wind_torque(s.t) : 0.0) + s.du.wind_torque; }
+  double wind(const View& s) const { return (s.in->wind_torque ? s.in->wind_torque(s.t) : 0.0) + s.du.wind_torque; }
   // The governing equations, written once over a View: the Simbody force element and
   // subsystem below are thin adapters over these, and derivative() calls them directly.
 
@@ -288,7 +292,7 @@ struct AxisMachine::Impl {
     const control::RateLoopController::NetworkRates nr = controller.network_rates(r, tach, zz[kXM], zz[kXM1]);
     zd[kXM] = nr.xM;
     zd[kXM1] = nr.xM1;
-    zd[kCommandAngle] = in.position_command ? 0.0 : commanded;
+    zd[kCommandAngle] = s.in->position_command ? 0.0 : commanded;
     zd[kLimitedRate] = shaper.limiter_rate(desired_rate(s), zz[kLimitedRate]);
     // Power bookkeeping (drivetrain::PowerLedger).
     const double Th = hydraulics::motor_torque(V / kReducers, zz[kPA], zz[kPB]);
@@ -341,10 +345,10 @@ class AxisForce : public SimTK::Force::Custom::Implementation {
   void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>&, SimTK::Vector_<SimTK::Vec3>&,
                  SimTK::Vector& mobility) const override {
     std::array<double, kMaxMobilities> f{};
-    m_->mobility_forces(view(s), f.data());
+    m_->mobility_forces(view(s, m_->in), f.data());
     for (int i = 0; i < m_->n_u; ++i) mobility[i] += f[static_cast<std::size_t>(i)];
   }
-  SimTK::Real calcPotentialEnergy(const SimTK::State& s) const override { return m_->potential_energy(view(s)); }
+  SimTK::Real calcPotentialEnergy(const SimTK::State& s) const override { return m_->potential_energy(view(s, m_->in)); }
 
  private:
   const AxisMachine::Impl* m_;
@@ -362,7 +366,7 @@ class ControlGuts : public SimTK::Subsystem::Guts {
   }
   int realizeSubsystemAccelerationImpl(const SimTK::State& s) const override {
     std::array<double, kZCount> zd{};
-    m_->control_rates(view(s), zd.data());
+    m_->control_rates(view(s, m_->in), zd.data());
     SimTK::Vector& out = updZDot(s);
     for (int i = 0; i < kZCount; ++i) out[i] = zd[static_cast<std::size_t>(i)];
     return 0;
@@ -545,7 +549,9 @@ SimTK::MultibodySystem& AxisMachine::system() { return impl_->system; }
 const MachineParameters& AxisMachine::parameters() const { return impl_->p; }
 const MachineInputs& AxisMachine::inputs() const { return impl_->in; }
 
-SimTK::State AxisMachine::initial_state() const {
+SimTK::State AxisMachine::initial_state() const { return initial_state(impl_->in); }
+
+SimTK::State AxisMachine::initial_state(const MachineInputs& inputs) const {
   const Impl& m = *impl_;
   SimTK::State s = m.system.getDefaultState();
   // Preloaded equilibrium: each mesh carries its countertorque (at zero load).
@@ -560,16 +566,18 @@ SimTK::State AxisMachine::initial_state() const {
   SimTK::Vector& z = s.updZ(m.control_index);
   z[kPA] = m.P_mid;
   z[kPB] = m.P_mid;
-  z[kLimitedRate] = m.desired_rate(view(s));  // the limiter starts where the command does
+  z[kLimitedRate] = m.desired_rate(view(s, inputs));  // the limiter starts where the command does
   m.system.realizeModel(s);
   return s;
 }
 
 MachineSample AxisMachine::sample(const SimTK::State& state) const { return sample(state.getTime(), &state.getY()[0]); }
 
-MachineSample AxisMachine::sample(double t, const double* y) const {
+MachineSample AxisMachine::sample(double t, const double* y) const { return sample(t, y, impl_->in); }
+
+MachineSample AxisMachine::sample(double t, const double* y, const MachineInputs& inputs) const {
   const Impl& m = *impl_;
-  const View s{t, y, {}};
+  const View s{t, y, &inputs, {}};
   MachineSample o;
   const double* z = m.z(s);
   o.time = t;
@@ -579,7 +587,7 @@ MachineSample AxisMachine::sample(double t, const double* y) const {
   o.encoder_rate = m.encoder_rate(s);
   o.autocollimator_angle = m.autocollimator_angle(s);
   o.autocollimator_rate = m.autocollimator_rate(s);
-  o.position_command = m.in.position_command ? m.in.position_command(o.time) : z[kCommandAngle];
+  o.position_command = inputs.position_command ? inputs.position_command(o.time) : z[kCommandAngle];
   o.P_A = z[kPA];
   o.P_B = z[kPB];
   o.valve_current_demand = m.current_demand(s);
@@ -610,9 +618,11 @@ int AxisMachine::root_count() const { return static_cast<int>(impl_->root_table.
 
 void AxisMachine::roots(const SimTK::State& state, double* g) const { roots(state.getTime(), &state.getY()[0], g); }
 
-void AxisMachine::roots(double t, const double* y, double* g) const {
+void AxisMachine::roots(double t, const double* y, double* g) const { roots(t, y, g, impl_->in); }
+
+void AxisMachine::roots(double t, const double* y, double* g, const MachineInputs& inputs) const {
   const Impl& m = *impl_;
-  const View s{t, y, {}};
+  const View s{t, y, &inputs, {}};
   int n = 0;  // state variables only: no realization needed
   for (const RootInfo& r : m.root_table) {
     switch (r.kind) {
@@ -629,11 +639,15 @@ void AxisMachine::roots(double t, const double* y, double* g) const {
 
 int AxisMachine::state_size() const { return impl_->n_y; }
 
-void AxisMachine::derivative(double t, const double* y, double* ydot) const { derivative(t, y, ydot, InputOffsets{}); }
+void AxisMachine::derivative(double t, const double* y, double* ydot) const { derivative(t, y, ydot, impl_->in, InputOffsets{}); }
 
 void AxisMachine::derivative(double t, const double* y, double* ydot, const InputOffsets& offsets) const {
+  derivative(t, y, ydot, impl_->in, offsets);
+}
+
+void AxisMachine::derivative(double t, const double* y, double* ydot, const MachineInputs& inputs, const InputOffsets& offsets) const {
   const Impl& m = *impl_;
-  const View s{t, y, offsets};
+  const View s{t, y, &inputs, offsets};
   // q' = u for every pin: each body's q takes the rate of its own u.
   for (std::size_t b = 1; b < m.q_index.size(); ++b) ydot[m.q_index[b]] = y[m.u_index[b]];
   std::array<double, kMaxMobilities> f{};

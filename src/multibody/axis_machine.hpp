@@ -173,6 +173,8 @@ struct StateInfo {
 
 class AxisMachine {
  public:
+  /// `inputs` are the machine's own (the Simbody force element and subsystem read
+  /// them); the overloads below take a run's inputs beside the state instead.
   AxisMachine(const MachineParameters& p, MachineInputs inputs);
   ~AxisMachine();
 
@@ -180,10 +182,12 @@ class AxisMachine {
   SimTK::MultibodySystem& system();
   /// The preloaded equilibrium at rest (meshes at +-T_ct, pressures at mid supply).
   SimTK::State initial_state() const;
+  SimTK::State initial_state(const MachineInputs& inputs) const;  ///< for a run with other inputs
   /// Reads the signals off a state (no realization needed: every signal is a
   /// function of t and y = (q, u, z)).
   MachineSample sample(const SimTK::State& s) const;
   MachineSample sample(double t, const double* y) const;
+  MachineSample sample(double t, const double* y, const MachineInputs& inputs) const;
   /// Number of entries of y = (q, u, z), the State's Y layout.
   int state_size() const;
   /// The system's derivative y' = f(t, y), evaluated straight from the force code
@@ -196,6 +200,10 @@ class AxisMachine {
   void derivative(double t, const double* y, double* ydot) const;
   /// The same with offsets on the inputs (linearize's B columns).
   void derivative(double t, const double* y, double* ydot, const InputOffsets& offsets) const;
+  /// The same for other inputs than the machine's own: the constant part (bodies,
+  /// drive, controller, M^-1) is built once and serves runs with any inputs
+  /// (SimulationOptions::inputs); every evaluation reads only its arguments.
+  void derivative(double t, const double* y, double* ydot, const MachineInputs& inputs, const InputOffsets& offsets = {}) const;
   /// Root functions for event location, one entry of root_table() each, in its
   /// order: mesh contact margins (4, when backlash is on), the valve saturation
   /// margin |i| - limit, the relief margins P_A - P_relief, P_B - P_relief (when a
@@ -205,6 +213,7 @@ class AxisMachine {
   int root_count() const;
   void roots(const SimTK::State& s, double* g) const;
   void roots(double t, const double* y, double* g) const;
+  void roots(double t, const double* y, double* g, const MachineInputs& inputs) const;
   /// Every entry of y = (q, u, z) in order, named, with its unit and size.
   const std::vector<StateInfo>& state_table() const;
   /// Absolute tolerances per Y entry (q, u, z): state_table()'s scale times `scale`.

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "io/output_file.hpp"
+#include "model/yaml_util.hpp"
 #include "simulation/cvode_integrator.hpp"
 
 namespace antservo::simulation {
@@ -40,13 +41,14 @@ namespace {
 /// The Simbody system as y' = f(t, y) for CVODE.
 class MachineOde : public OdeSystem {
  public:
-  MachineOde(const multibody::AxisMachine& m, DerivativePath path) : m_(m), s_(m.initial_state()), path_(path) {}
+  MachineOde(const multibody::AxisMachine& m, DerivativePath path, const multibody::MachineInputs& in)
+      : m_(m), in_(in), s_(m.initial_state(in)), path_(path) {}
   int size() const override { return s_.getNY(); }
   int derivative(double t, const double* y, double* ydot) override {
     const int n = size();
     if (path_ == DerivativePath::Direct) {
       try {
-        m_.derivative(t, y, ydot);
+        m_.derivative(t, y, ydot, in_);
       } catch (const std::exception& e) {
         problem_ = std::string("the derivative failed at t = ") + std::to_string(t) + " s: " + e.what();
         return -1;
@@ -73,7 +75,7 @@ class MachineOde : public OdeSystem {
   }
   int root_count() const override { return m_.root_count(); }
   int roots(double t, const double* y, double* g) override {
-    m_.roots(t, y, g);
+    m_.roots(t, y, g, in_);
     return 0;
   }
   SimTK::State& state() { return s_; }
@@ -86,6 +88,7 @@ class MachineOde : public OdeSystem {
 
  private:
   const multibody::AxisMachine& m_;
+  const multibody::MachineInputs& in_;
   SimTK::State s_;
   DerivativePath path_;
   std::string problem_;
@@ -158,8 +161,12 @@ SimulationResult simulate(const multibody::AxisMachine& machine, const Simulatio
   const long n_out = o.output_rows() - 1;
   auto out_time = [&](long k) { return std::min(o.duration, k * o.output_interval); };
 
+  if (o.inputs && (o.integrator != Integrator::Cvode || o.derivative != DerivativePath::Direct))
+    throw input::InputError("SimulationOptions", 0, "inputs",
+                            "a run's own inputs need CVODE on the direct derivative path (the Simbody paths read the machine's)");
+  const multibody::MachineInputs& in = o.inputs ? *o.inputs : machine.inputs();
   if (o.integrator == Integrator::Cvode) {
-    MachineOde ode(machine, o.derivative);
+    MachineOde ode(machine, o.derivative, in);
     const int n = ode.size();
     std::vector<double> y(static_cast<std::size_t>(n));
     const SimTK::Vector& Y0 = ode.state().getY();
@@ -174,7 +181,7 @@ SimulationResult simulate(const multibody::AxisMachine& machine, const Simulatio
     CvodeIntegrator cv(ode, 0.0, y.data(), co);
     res.stats.events_located = true;
     double t = 0.0;
-    on_sample(machine.sample(ode.state()));
+    on_sample(machine.sample(ode.state().getTime(), &ode.state().getY()[0], in));
     for (long k = 1; k <= n_out; ++k) {
       const double target = out_time(k);
       while (true) {
@@ -182,7 +189,7 @@ SimulationResult simulate(const multibody::AxisMachine& machine, const Simulatio
         if (status == CvodeIntegrator::Status::Failed) {
           ode.load(t, y.data());
           res.end_time = t;
-          res.stop_reason = "CVODE failed at " + describe_state(machine.sample(ode.state())) + ": " +
+          res.stop_reason = "CVODE failed at " + describe_state(machine.sample(ode.state().getTime(), &ode.state().getY()[0], in)) + ": " +
                             (ode.problem().empty() ? cv.last_error() : ode.problem() + " (" + cv.last_error() + ")");
           goto done;
         }
@@ -192,12 +199,12 @@ SimulationResult simulate(const multibody::AxisMachine& machine, const Simulatio
           if (steps > step_budget(o, t)) {
             ode.load(t, y.data());
             res.end_time = t;
-            res.stop_reason = over_budget(o, steps, machine.sample(t, y.data()));
+            res.stop_reason = over_budget(o, steps, machine.sample(t, y.data(), in));
             goto done;
           }
           if (stop_requested(o)) {
             res.end_time = t;
-            res.stop_reason = interrupted(machine.sample(t, y.data()));
+            res.stop_reason = interrupted(machine.sample(t, y.data(), in));
             goto done;
           }
           continue;
@@ -207,7 +214,7 @@ SimulationResult simulate(const multibody::AxisMachine& machine, const Simulatio
         ++res.stats.root_stops;
         if (const long steps = cv.statistics().steps; steps > step_budget(o, t)) {
           res.end_time = t;
-          res.stop_reason = over_budget(o, steps, machine.sample(t, y.data()));
+          res.stop_reason = over_budget(o, steps, machine.sample(t, y.data(), in));
           goto done;
         }
         const auto& r = cv.roots_found();
@@ -226,16 +233,16 @@ SimulationResult simulate(const multibody::AxisMachine& machine, const Simulatio
         if (o.restart_at_events) cv.reinitialize(t, y.data());
         if (t >= target) break;
       }
-      on_sample(machine.sample(t, y.data()));
+      on_sample(machine.sample(t, y.data(), in));
       if (on_progress) on_progress(t / o.duration);
       if (const long steps = cv.statistics().steps; steps > step_budget(o, t) && k < n_out) {
         res.end_time = t;
-        res.stop_reason = over_budget(o, steps, machine.sample(t, y.data()));
+        res.stop_reason = over_budget(o, steps, machine.sample(t, y.data(), in));
         goto done;
       }
       if (stop_requested(o) && k < n_out) {
         res.end_time = t;
-        res.stop_reason = interrupted(machine.sample(t, y.data()));
+        res.stop_reason = interrupted(machine.sample(t, y.data(), in));
         goto done;
       }
     }

@@ -55,6 +55,10 @@ struct SimulationOptions {
   /// When set and true, the run stops after the output row in progress (e.g. set by
   /// a SIGINT handler): not completed, stop_reason "interrupted at t = ...".
   const std::atomic<bool>* stop_request = nullptr;
+  /// The run's inputs (command, wind) when set: the machine is built once and runs
+  /// with any inputs (CVODE on the direct derivative path only; the Simbody paths
+  /// read the machine's own). nullptr: the machine's own inputs.
+  const multibody::MachineInputs* inputs = nullptr;
   /// Work budget: the run stops (not completed, with the reason) when the
   /// integrator's steps exceed min_step_budget + max_steps_per_second x the
   /// simulated time so far. The shipped scenarios take 35 to 375 steps per

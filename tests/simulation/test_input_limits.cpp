@@ -201,3 +201,31 @@ TEST(ContractTables, StatesAndRootsAreNamedOncePerEntry) {
     for (const auto& r : m.root_table()) EXPECT_TRUE(roots.insert(r.name).second) << r.name;
   }
 }
+
+TEST(ContractTables, OneMachineRunsWithTheInputsOfEachRun) {
+  // The constant part built once: a run with its own inputs (SimulationOptions::inputs)
+  // equals, to the byte, a run of a machine built with those inputs.
+  const auto params = params_with({});
+  multibody::MachineInputs a, b;
+  a.rate_command = [](double t) { return t < 0.1 ? 0.0 : 2.0; };
+  b.rate_command = [](double t) { return t < 0.2 ? 0.0 : -1.0; };
+  b.wind_torque = [](double t) { return t < 0.3 ? 0.0 : 20.0; };
+  const multibody::AxisMachine shared(params, a);
+  auto run = [](const multibody::AxisMachine& m, const multibody::MachineInputs* in) {
+    simulation::SimulationOptions so;
+    so.duration = 1.0;
+    so.output_interval = 0.05;
+    so.inputs = in;
+    std::vector<double> tach;
+    const auto res = simulation::simulate(m, so, [&](const multibody::MachineSample& s) { tach.push_back(s.tachometer); });
+    EXPECT_TRUE(res.completed) << res.stop_reason;
+    return tach;
+  };
+  const multibody::AxisMachine own_b(params, b);
+  EXPECT_EQ(run(shared, &b), run(own_b, nullptr));
+  EXPECT_NE(run(shared, &b), run(shared, nullptr));
+  simulation::SimulationOptions rkm;
+  rkm.integrator = simulation::Integrator::SimbodyRKM;
+  rkm.inputs = &b;
+  EXPECT_THROW(simulation::simulate(shared, rkm, [](const multibody::MachineSample&) {}), InputError);
+}
