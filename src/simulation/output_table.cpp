@@ -71,6 +71,7 @@ std::vector<SummaryField> make_fields() {
       {"saturation_entries", K::Integer, [](const S& s) { return std::optional<double>(s.saturation_entries); }},
       {"backlash_openings", K::Integer, [](const S& s) { return std::optional<double>(s.backlash_openings); }},
       {"backlash_closings", K::Integer, [](const S& s) { return std::optional<double>(s.backlash_closings); }},
+      {"control_mesh_openings", K::Integer, [](const S& s) { return std::optional<double>(s.control_mesh_openings); }},
       {"events_located", K::Boolean, [](const S& s) { return std::optional<double>(s.events_located ? 1.0 : 0.0); }},
       {"first_backlash_opening_s", K::OptionalNumber, [opt](const S& s) { return opt(s.first_backlash_opening_s); }},
       {"stayed_linear", K::Boolean, [](const S& s) { return std::optional<double>(s.stayed_linear ? 1.0 : 0.0); }},

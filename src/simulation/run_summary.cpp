@@ -78,6 +78,7 @@ RunSummary RunSummarizer::finish(const SimulationResult& res) const {
   r.saturation_entries = res.stats.saturation_entries;
   r.backlash_openings = res.stats.backlash_openings;
   r.backlash_closings = res.stats.backlash_closings;
+  r.control_mesh_openings = res.stats.control_mesh_openings;
   if (res.stats.first_backlash_opening >= 0.0) r.first_backlash_opening_s = res.stats.first_backlash_opening;
   r.events_located = res.stats.events_located;
   r.stayed_linear = r.saturation_entries == 0 && r.backlash_openings == 0 && time_saturated_ == 0.0;

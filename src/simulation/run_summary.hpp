@@ -27,6 +27,7 @@ struct RunSummary {
   double peak_valve_current_mA = 0.0, valve_current_limit_mA = 0.0;
   double time_in_saturation_s = 0.0;
   int saturation_entries = 0, backlash_openings = 0, backlash_closings = 0;
+  int control_mesh_openings = 0;  ///< the control-motor meshes' openings (0 without them)
   std::optional<double> first_backlash_opening_s;
   bool events_located = false;
   /// no saturation and no backlash opening

@@ -226,6 +226,9 @@ SimulationResult simulate(const multibody::AxisMachine& machine, const Simulatio
               if (res.stats.first_backlash_opening < 0) res.stats.first_backlash_opening = t;
             }
             if (r[j] > 0) ++res.stats.backlash_closings;
+          } else if (table[j].kind == multibody::RootInfo::Kind::ControlMeshContact) {
+            if (r[j] < 0) ++res.stats.control_mesh_openings;
+            if (r[j] > 0) ++res.stats.control_mesh_closings;
           } else if (table[j].kind == multibody::RootInfo::Kind::ValveSaturation && r[j] > 0) {
             ++res.stats.saturation_entries;
           }
@@ -283,6 +286,12 @@ SimulationResult simulate(const multibody::AxisMachine& machine, const Simulatio
           if (res.stats.first_backlash_opening < 0) res.stats.first_backlash_opening = now.time;
         }
         if (b != 0) ++res.stats.backlash_closings;
+      }
+      for (std::size_t j = 0; j < now.control_mesh_contact.size(); ++j) {
+        const int a = prev.control_mesh_contact[j], b = now.control_mesh_contact[j];
+        if (a == b) continue;
+        if (a != 0) ++res.stats.control_mesh_openings;
+        if (b != 0) ++res.stats.control_mesh_closings;
       }
       if (now.saturated && !prev.saturated) ++res.stats.saturation_entries;
       prev = now;

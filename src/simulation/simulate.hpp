@@ -80,6 +80,7 @@ struct SimulationStatistics {
   long steps = 0, rhs_evaluations = 0, jacobian_evaluations = 0, error_test_failures = 0;
   long nonlinear_iterations = 0, nonlinear_failures = 0, root_stops = 0;
   int backlash_openings = 0, backlash_closings = 0;
+  int control_mesh_openings = 0, control_mesh_closings = 0;  ///< the control-motor meshes (machine.control_motor_mesh)
   int saturation_entries = 0;
   double first_backlash_opening = -1.0;  ///< s; -1: none
   /// true: the event counts are CVODE's located roots. false (Simbody's integrators,

@@ -261,6 +261,27 @@ TEST(AxisMachine, SimbodyIntegratorsCountEventsFromTheSamples) {
   EXPECT_LE(rkm.result.stats.first_backlash_opening, cv.result.stats.first_backlash_opening + 0.01 + 1e-9);
 }
 
+TEST(AxisMachine, ControlMotorMeshOpeningsAreCountedLikeTheOutputMeshes) {
+  // The control-motor meshes (unpreloaded) cross their dead zone whenever the drive
+  // torque reverses: CVODE locates each crossing (root table kind ControlMeshContact),
+  // Simbody RKM counts them between samples; the two counts agree.
+  auto o = backlash_options(1000);
+  o.control_motor_mesh = true;
+  o.control_motor_inertia_fraction = 0.5;
+  o.control_motor_stiffness = 500.0;
+  o.control_motor_clearance = 0.05;
+  const auto params = multibody::machine_parameters(model::load_model("dsn70m-azimuth"), {}, hydraulics::DriveDesign{}, o);
+  multibody::MachineInputs in;
+  in.rate_command = [](double t) { return 2.0 * std::sin(2.0 * M_PI * 0.5 * t); };
+  const SimRun cv = run(params, in, 4.0), rkm = run(params, in, 4.0, simulation::Integrator::SimbodyRKM);
+  ASSERT_TRUE(cv.result.completed && rkm.result.completed) << cv.result.stop_reason << rkm.result.stop_reason;
+  // Two periods of the sine reverse the drive torque 4 times, and each reversal opens
+  // each of the 4 meshes once: 16 (measured 16 on either integrator).
+  EXPECT_EQ(cv.result.stats.control_mesh_openings, 16);
+  EXPECT_EQ(rkm.result.stats.control_mesh_openings, cv.result.stats.control_mesh_openings);
+  EXPECT_EQ(rkm.result.stats.control_mesh_closings, cv.result.stats.control_mesh_closings);
+}
+
 TEST(AxisMachine, AFailedRunKeepsItsSamplesAndSaysWhereAndWhy) {
   const auto params = report_machine("dsn64m-azimuth");
   multibody::MachineInputs in;
