@@ -16,6 +16,11 @@ MeshContact mesh_contact(const GearMesh& m, double x) {
 double mesh_torque(const GearMesh& m, double x, double xdot) {
   if (m.clearance <= 0.0) return m.stiffness * x + m.contact_damping * xdot;  // permanently engaged
   const double h = 0.5 * m.clearance;
+  if (m.hunt_crossley) {
+    const double d = x > h ? x - h : (x < -h ? x + h : 0.0);
+    const double T = m.stiffness * d * (1.0 + m.hunt_crossley_damping * (d > 0.0 ? xdot : -xdot));
+    return d > 0.0 ? std::max(0.0, T) : std::min(0.0, T);
+  }
   if (x > h) return std::max(0.0, m.stiffness * (x - h) + m.contact_damping * xdot);
   if (x < -h) return std::min(0.0, m.stiffness * (x + h) + m.contact_damping * xdot);
   return 0.0;

@@ -12,10 +12,28 @@ namespace antservo::drivetrain {
 /// overtravel): the torque the reducer applies to the bullgear, N m.
 /// A clearance of 0 means a permanently engaged mesh: the linear spring and damper
 /// T = k x + c dx/dt, which may pull, and is never open.
+///
+/// Contact laws (GearMesh::hunt_crossley):
+///  - linear damper (default): the damping c x' acts from the first instant of
+///    contact, so the torque jumps from 0 to c x' at closure (with the shipped
+///    contact damping ratio 0.02 and closing rates of the shipped scenarios, a few
+///    N m against preloads of tens of N m). It is the report's linear spring and
+///    damper beyond the dead zone, and the linearization about a preloaded mesh is
+///    exactly that of the report's gear spring.
+///  - Hunt-Crossley (K. H. Hunt and F. R. E. Crossley, "Coefficient of restitution
+///    interpreted as damping in vibroimpact", J. Appl. Mech. 42, 1975, the law of
+///    Simbody's HuntCrossleyForce with a linear rather than Hertzian spring):
+///        T = k d (1 + c_hc d'),  d the overtravel,
+///    continuous in force at closure (T = 0 at d = 0 for any rate) and dissipating
+///    k d c_hc d'^2 >= 0. With c_hc = c / (k d_ref) it damps like the linear law at
+///    the overtravel d_ref (the machine takes the preload's overtravel T_ct/k), so the
+///    linearization about a preloaded mesh is the same.
 struct GearMesh {
   double stiffness = 0.0;        ///< N m/rad (K_G/4 per reducer)
   double clearance = 0.0;        ///< total backlash beta, rad at the motor shaft
-  double contact_damping = 0.0;  ///< N m s/rad while in contact
+  double contact_damping = 0.0;  ///< N m s/rad while in contact (linear damper)
+  bool hunt_crossley = false;    ///< the Hunt-Crossley law instead of the linear damper
+  double hunt_crossley_damping = 0.0;  ///< c_hc, s/rad
 };
 
 enum class MeshContact { Negative = -1, Open = 0, Positive = 1 };

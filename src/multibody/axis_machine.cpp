@@ -450,6 +450,14 @@ AxisMachine::AxisMachine(const MachineParameters& params, MachineInputs inputs)
   m.mesh.stiffness = ax.K_G / kReducers;
   m.mesh.clearance = o.backlash ? o.clearance : 0.0;
   m.mesh.contact_damping = o.contact_damping_ratio * 2.0 * std::sqrt(m.mesh.stiffness * ax.J_m / kReducers);
+  if (o.hunt_crossley_contact) {
+    // Damps like the linear law at the preload's overtravel d_ref = T_0/k (T_0 the
+    // countertorque at rest), or at half the clearance without a preload (assumed).
+    const double T0 = o.torque_bias ? drivetrain::torque_bias(o.torque_bias_profile, 0.0) : m.T_ct;
+    const double d_ref = T0 > 0.0 ? T0 / m.mesh.stiffness : 0.5 * m.mesh.clearance;
+    m.mesh.hunt_crossley = d_ref > 0.0;
+    m.mesh.hunt_crossley_damping = d_ref > 0.0 ? m.mesh.contact_damping / (m.mesh.stiffness * d_ref) : 0.0;
+  }
 
   const SimTK::Transform X;
   m.bull = SimTK::MobilizedBody::Pin(m.matter.Ground(), X, rotor(ax.J_B), X);
@@ -467,6 +475,10 @@ AxisMachine::AxisMachine(const MachineParameters& params, MachineInputs inputs)
     m.control_mesh.stiffness = o.control_motor_stiffness;
     m.control_mesh.clearance = o.control_motor_clearance;
     m.control_mesh.contact_damping = o.contact_damping_ratio * 2.0 * std::sqrt(o.control_motor_stiffness * f * ax.J_m / kReducers);
+    if (o.hunt_crossley_contact && o.control_motor_clearance > 0.0) {  // no preload: d_ref = clearance/2 (assumed)
+      m.control_mesh.hunt_crossley = true;
+      m.control_mesh.hunt_crossley_damping = m.control_mesh.contact_damping / (o.control_motor_stiffness * 0.5 * o.control_motor_clearance);
+    }
   }
   // Housing motion in the motor equation (see MachineOptions::housing_acceleration):
   // elevation, reducers on J_A1, inertial angle theta_M + theta_A1/N_r; azimuth,

@@ -49,6 +49,11 @@ struct MachineOptions {
   bool housing_acceleration = false;
   double clearance = 0.0;           ///< total output-mesh backlash beta, motor-shaft rad
   double contact_damping_ratio = 0.02;  ///< mesh contact damping as a ratio of 2 sqrt(k J_m/4)
+  /// Mesh contact law: false, a linear damper from the first instant of contact (a
+  /// torque jump of c x' at closure); true, Hunt-Crossley T = k d (1 + c_hc d'),
+  /// continuous at closure, c_hc = c / T_0 so that it damps like the linear law at
+  /// the preload T_0 (drivetrain/gear_mesh.hpp). Scenario key machine.contact_law.
+  bool hunt_crossley_contact = false;
   double countertorque_pressure = 0.0;  ///< P_ct, Pa
   double countertorque_displacement = 0.0;  ///< V_ct of each countertorque motor, m^3/rad
   double valve_bandwidth_hz = 0.0;  ///< first-order valve (spool) bandwidth, Hz; 0: ideal valve (report; it quotes 50 Hz)

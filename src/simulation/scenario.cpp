@@ -287,7 +287,7 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
   if (YAML::Node m = root["machine"]; m.IsDefined()) {
     doc.require_map(m, "machine");
     doc.reject_unknown_keys(m, "machine", {"orifice", "backlash", "clearance_motor_rad", "leakage", "contact_damping_ratio",
-                                           "countertorque_pressure", "countertorque_displacement", "position_gain", "position_sensor", "rate_limit",
+                                           "countertorque_pressure", "countertorque_displacement", "position_gain", "position_sensor", "rate_limit", "contact_law",
                                            "accel_limit", "accel_tracking_rate",
                                            "valve_bandwidth_hz", "torque_bias", "control_motor_mesh",
                                            "housing_acceleration"});
@@ -305,6 +305,12 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
                                          : multibody::MachineOptions::PositionSensor::Autocollimator;
     }
     if (YAML::Node n = m["backlash"]; n.IsDefined()) o.backlash = doc.boolean(n, "machine.backlash");
+    if (YAML::Node n = m["contact_law"]; n.IsDefined()) {
+      const std::string v = doc.string(n, "machine.contact_law");
+      if (v != "linear_damper" && v != "hunt_crossley")
+        doc.fail("machine.contact_law", n, "expected linear_damper or hunt_crossley, got '" + v + "'");
+      o.hunt_crossley_contact = v == "hunt_crossley";
+    }
     if (YAML::Node n = m["leakage"]; n.IsDefined()) o.leakage = doc.boolean(n, "machine.leakage");
     if (YAML::Node n = m["housing_acceleration"]; n.IsDefined()) o.housing_acceleration = doc.boolean(n, "machine.housing_acceleration");
     auto nonneg = [&](const char* key, double& out, double factor) {

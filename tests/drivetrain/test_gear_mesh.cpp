@@ -69,3 +69,25 @@ TEST(PowerLedger, WorkTermsAndThroughput) {
   EXPECT_DOUBLE_EQ(l.external(), -3.0 + 6.0);
   EXPECT_DOUBLE_EQ(l.throughput(), 36.0 + 10.0 + 6.0);
 }
+
+TEST(GearMesh, HuntCrossleyIsContinuousAtClosureAndDampsLikeTheLinearLawAtTheReference) {
+  const double k = 100.0, h = 0.01, c = 3.0, d0 = 0.02;  // d0: the reference overtravel
+  GearMesh lin{k, 2 * h, c};
+  GearMesh hc = lin;
+  hc.hunt_crossley = true;
+  hc.hunt_crossley_damping = c / (k * d0);
+  // At closure the linear law jumps to c x'; Hunt-Crossley starts from zero.
+  EXPECT_NEAR(mesh_torque(lin, h + 1e-12, 10.0), c * 10.0, 1e-6);
+  EXPECT_NEAR(mesh_torque(hc, h + 1e-12, 10.0), 0.0, 1e-8);
+  EXPECT_NEAR(mesh_torque(hc, -h - 1e-12, -10.0), 0.0, 1e-8);
+  // At the reference overtravel both have the damping c (central difference in x').
+  for (double side : {+1.0, -1.0}) {
+    const double x = side * (h + d0), v = 1e-3;
+    EXPECT_NEAR((mesh_torque(hc, x, v) - mesh_torque(hc, x, -v)) / (2 * v), c, 1e-9) << side;
+    EXPECT_NEAR((mesh_torque(lin, x, v) - mesh_torque(lin, x, -v)) / (2 * v), c, 1e-9) << side;
+  }
+  // Passive: the damping part never adds energy, and a fast separation does not pull.
+  for (double x : {0.012, 0.03, -0.015, -0.05})
+    for (double v : {-5.0, -0.1, 0.1, 5.0}) EXPECT_GE((mesh_torque(hc, x, v) - mesh_elastic_torque(hc, x)) * v, 0.0) << x << " " << v;
+  EXPECT_EQ(mesh_torque(hc, 0.011, -1e6), 0.0);
+}

@@ -713,3 +713,41 @@ TEST(AxisMachine, HousingMotionGivesEachMotorItsInertialRate) {
     EXPECT_GT(std::abs(w - u_red), 0.5 * a) << name;
   }
 }
+
+TEST(AxisMachine, HuntCrossleyContactClosesTheEnergyBalanceAndLinearizesLikeTheLinearLaw) {
+  // The same backlash, saturation and wind run as the energy test, with the
+  // Hunt-Crossley contact law; and about the preloaded slow slew the two laws give
+  // the same linearization (c_hc matches the linear damping at the preload).
+  auto o = backlash_options(1000);
+  o.hunt_crossley_contact = true;
+  const auto params = multibody::machine_parameters(model::load_model("dsn70m-elevation"), {}, hydraulics::DriveDesign{}, o);
+  multibody::MachineInputs in;
+  in.rate_command = [](double t) { return t < 0.5 ? 0.0 : 200.0; };
+  in.wind_torque = [](double t) { return t < 1.0 ? 0.0 : 60.0; };
+  const SimRun r = run(params, in, 3.0);
+  ASSERT_TRUE(r.result.completed) << r.result.stop_reason;
+  double worst = 0.0;
+  for (const auto& s : r.samples) worst = std::max(worst, std::abs(s.energy_residual(r.samples.front())));
+  EXPECT_LT(worst, 1e-8 * r.samples.back().energy_throughput);  // as the linear law's bound
+  EXPECT_GT(r.result.stats.backlash_openings, 0);
+  auto lin_o = backlash_options(1000);
+  lin_o.linearized_orifice = true;
+  auto hc_o = lin_o;
+  hc_o.hunt_crossley_contact = true;
+  const auto a = linearized_in_slow_slew(multibody::machine_parameters(model::load_model("dsn70m-elevation"), {}, hydraulics::DriveDesign{}, lin_o));
+  multibody::MachineInputs slow;
+  slow.rate_command = [](double) { return 0.5; };
+  const auto b = linearized_after(multibody::machine_parameters(model::load_model("dsn70m-elevation"), {}, hydraulics::DriveDesign{}, hc_o), slow);
+  auto eig_diff = [](const simulation::MachineLinearization& x, const simulation::MachineLinearization& y) {
+    double w = 0.0;
+    for (double e : simulation::identify_modes(x.eigenvalues, y.eigenvalues).relative_error) w = std::max(w, e);
+    return w;
+  };
+  // In the slow slew each mesh's load share moves its overtravel off the preload's,
+  // where c_hc was matched: measured 4.4e-6 relative on the eigenvalues.
+  EXPECT_LT(eig_diff(b, a), 3e-5);
+  // At the preloaded rest the overtravel is the preload's: the same to rounding (measured below 1e-12).
+  const multibody::AxisMachine rest_lin(multibody::machine_parameters(model::load_model("dsn70m-elevation"), {}, hydraulics::DriveDesign{}, lin_o), {});
+  const multibody::AxisMachine rest_hc(multibody::machine_parameters(model::load_model("dsn70m-elevation"), {}, hydraulics::DriveDesign{}, hc_o), {});
+  EXPECT_LT(eig_diff(simulation::linearize_machine(rest_hc, 0.0), simulation::linearize_machine(rest_lin, 0.0)), 1e-11);
+}
