@@ -33,6 +33,13 @@ model::ValidationIssues DriveDesign::validate() const {
     check_range(out, "relief_pressure", relief_pressure, P_R, kPressureMax, "relief pressure in Pa (0: none)", true);
   }
   check_range(out, "relief_conductance", relief_conductance, 0.0, 1.0, "relief conductance in m^3/s per Pa");
+  if (cross_relief_pressure != 0.0)
+    check_range(out, "cross_relief_pressure", cross_relief_pressure, 0.0, kPressureMax, "cross-port relief setting in Pa (0: none)", true);
+  check_range(out, "cross_relief_conductance", cross_relief_conductance, 0.0, 1.0, "conductance in m^3/s per Pa");
+  if (makeup_cracking_pressure >= 0.0 && std::isfinite(P_R))
+    check_range(out, "makeup_cracking_pressure", makeup_cracking_pressure, 0.0, P_R, "cracking pressure in Pa, at most the return pressure");
+  if (!std::isfinite(makeup_cracking_pressure)) out.push_back({"makeup_cracking_pressure", model::value_text(makeup_cracking_pressure), "a finite pressure"});
+  check_range(out, "makeup_conductance", makeup_conductance, 0.0, 1.0, "conductance in m^3/s per Pa");
   return out;
 }
 
@@ -79,6 +86,10 @@ PhysicalDrive calibrate(double J_m, double omega_m, double D_over_C, const Drive
   p.line.leakage = std::max(0.0, leakage);
   p.line.relief_pressure = d.relief_pressure;
   p.line.relief_conductance = d.relief_conductance;
+  p.line.cross_relief_pressure = d.cross_relief_pressure;
+  p.line.cross_relief_conductance = d.cross_relief_pressure > 0.0 ? d.cross_relief_conductance : 0.0;
+  p.line.makeup_pressure = d.P_R - std::max(0.0, d.makeup_cracking_pressure);
+  p.line.makeup_conductance = d.makeup_cracking_pressure >= 0.0 ? d.makeup_conductance : 0.0;
   return p;
 }
 

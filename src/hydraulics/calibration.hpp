@@ -59,6 +59,16 @@ struct DriveDesign {
   double dP_laminar_fraction = 0.01;  ///< laminar region as a fraction of the edge drop (P_S - P_R)/2
   double relief_pressure = 0.0;       ///< Pa; 0 disables the relief valve
   double relief_conductance = 0.0;    ///< m^3/s / Pa
+  /// Cross-port relief (A->B, B->A) differential setting, Pa; 0 disables (the
+  /// machine's default until the pressure-physics work sets a sourced value).
+  double cross_relief_pressure = 0.0;
+  double cross_relief_conductance = 1e-9;  ///< m^3/s / Pa: stiff, like the relief (assumed)
+  /// Make-up check valves from return into each line: cracking pressure below the
+  /// return pressure, Pa; negative disables.
+  double makeup_cracking_pressure = -1.0;
+  /// m^3/s / Pa: assumed, sized so that the make-up valves pass the valve's rated flow
+  /// (3.8e-3 m^3/s) 25 psi beyond cracking, as a check valve sized for the circuit does.
+  double makeup_conductance = 2e-8;
 
   /// Every broken rule, empty when usable; field names are the scenario's drive.*
   /// keys, values SI. Ranges a real servo drive can have: supply up to 1e8 Pa

@@ -44,12 +44,30 @@ double relief_flow(const LineParameters& l, double p) {
   return l.relief_conductance * (p - l.relief_pressure);
 }
 
+double cross_relief_flow(const LineParameters& l, double dP) {
+  if (l.cross_relief_pressure <= 0.0) return 0.0;
+  if (dP > l.cross_relief_pressure) return l.cross_relief_conductance * (dP - l.cross_relief_pressure);
+  if (dP < -l.cross_relief_pressure) return l.cross_relief_conductance * (dP + l.cross_relief_pressure);
+  return 0.0;
+}
+
+double makeup_flow(const LineParameters& l, double p) {
+  if (l.makeup_conductance <= 0.0 || p >= l.makeup_pressure) return 0.0;
+  return l.makeup_conductance * (l.makeup_pressure - p);
+}
+
 PressureRates line_pressure_rates(const LineParameters& l, double displacement, const PortFlows& q,
                                   double motor_rate, double P_A, double P_B) {
   const double C_l = l.volume / l.bulk_modulus;
   const double leak = l.leakage * (P_A - P_B);
   const double motor = displacement * motor_rate;
-  return {(q.Q_A - motor - leak - relief_flow(l, P_A)) / C_l, (q.Q_B + motor + leak - relief_flow(l, P_B)) / C_l};
+  double QA = q.Q_A - motor - leak - relief_flow(l, P_A), QB = q.Q_B + motor + leak - relief_flow(l, P_B);
+  if (l.cross_relief_pressure > 0.0 || l.makeup_conductance > 0.0) {  // (kept apart: the default's rounding unchanged)
+    const double x = cross_relief_flow(l, P_A - P_B);
+    QA += makeup_flow(l, P_A) - x;
+    QB += makeup_flow(l, P_B) + x;
+  }
+  return {QA / C_l, QB / C_l};
 }
 
 }  // namespace antservo::hydraulics

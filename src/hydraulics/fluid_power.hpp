@@ -45,19 +45,35 @@ struct LineParameters {
   double leakage = 0.0;       ///< cross-port leakage coefficient C_L, m^3/s / Pa
   double relief_pressure = 0.0;     ///< relief setting, Pa (0: no relief valve)
   double relief_conductance = 0.0;  ///< relief flow per Pa above the setting, m^3/s / Pa
+  /// Cross-port relief valves A->B and B->A: flow from the higher line to the lower
+  /// once the difference exceeds the setting (the braking-pressure limit).
+  double cross_relief_pressure = 0.0;     ///< differential setting, Pa (0: none)
+  double cross_relief_conductance = 0.0;  ///< m^3/s / Pa above the setting
+  /// Make-up (anti-cavitation) check valves from the return line into each line:
+  /// flow into a line whose pressure falls below makeup_pressure (the return
+  /// pressure less the cracking pressure).
+  double makeup_pressure = 0.0;     ///< Pa; used when makeup_conductance > 0
+  double makeup_conductance = 0.0;  ///< m^3/s / Pa below makeup_pressure (0: none)
 };
 
 /// Flow through a relief valve to return when p exceeds its setting.
 double relief_flow(const LineParameters& l, double p);
+/// Cross-port relief flow from A to B (negative: B to A), for dP = P_A - P_B.
+double cross_relief_flow(const LineParameters& l, double dP);
+/// Make-up check-valve flow into a line at pressure p (>= 0).
+double makeup_flow(const LineParameters& l, double p);
 
 struct PressureRates {
   double dP_A = 0.0;  ///< Pa/s
   double dP_B = 0.0;  ///< Pa/s
 };
 
-/// Line continuity: C_l dP_A/dt = Q_A - V w - C_L (P_A - P_B) - relief(P_A), and
-/// C_l dP_B/dt = Q_B + V w + C_L (P_A - P_B) - relief(P_B), C_l = volume / bulk_modulus,
-/// w the motor rate relative to its housing (rad/s), V the total displacement (m^3/rad).
+/// Line continuity: C_l dP_A/dt = Q_A - V w - C_L (P_A - P_B) - relief(P_A) - Q_x + Q_mk(P_A),
+/// and C_l dP_B/dt = Q_B + V w + C_L (P_A - P_B) - relief(P_B) + Q_x + Q_mk(P_B),
+/// C_l = volume / bulk_modulus, w the motor rate relative to its housing (rad/s), V the
+/// total displacement (m^3/rad), Q_x the cross-port relief flow A->B, Q_mk the make-up
+/// flows. Each valve is a stiff linear conductance beyond its setting (a kink, located
+/// as an event by the machine).
 PressureRates line_pressure_rates(const LineParameters& l, double displacement, const PortFlows& q,
                                   double motor_rate, double P_A, double P_B);
 

@@ -518,6 +518,11 @@ AxisMachine::AxisMachine(const MachineParameters& params, MachineInputs inputs)
     for (int k = 0; k < kReducers; ++k)
       m.root_table.push_back({"control mesh " + std::to_string(k + 1) + " contact", RootInfo::Kind::ControlMeshContact, k});
   if (o.accel_limit > 0.0) m.root_table.push_back({"acceleration limit", RootInfo::Kind::AccelerationLimit, 0});
+  if (m.line.cross_relief_pressure > 0.0) m.root_table.push_back({"cross-port relief", RootInfo::Kind::CrossRelief, 0});
+  if (m.line.makeup_conductance > 0.0) {
+    m.root_table.push_back({"make-up valve A", RootInfo::Kind::MakeUp, 0});
+    m.root_table.push_back({"make-up valve B", RootInfo::Kind::MakeUp, 1});
+  }
   {
     // q and u per pin (angles 1e-9 rad at the motor shaft, about 2e-12 deg at the
     // axis; rates 1e-8 rad/s), then the Z table.
@@ -645,6 +650,8 @@ void AxisMachine::roots(double t, const double* y, double* g, const MachineInput
         g[n++] = drivetrain::mesh_contact_margin(m.control_mesh, m.control_deflection(r.index, s));
         break;
       case RootInfo::Kind::AccelerationLimit: g[n++] = std::abs(m.limiter_demand(s)) - m.p.options.accel_limit; break;
+      case RootInfo::Kind::CrossRelief: g[n++] = std::abs(m.z(s)[kPA] - m.z(s)[kPB]) - m.line.cross_relief_pressure; break;
+      case RootInfo::Kind::MakeUp: g[n++] = m.z(s)[r.index == 0 ? kPA : kPB] - m.line.makeup_pressure; break;
     }
   }
 }

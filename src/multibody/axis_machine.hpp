@@ -161,6 +161,8 @@ struct RootInfo {
     Relief,              ///< a line pressure minus the relief setting
     ControlMeshContact,  ///< a control-motor mesh's contact margin
     AccelerationLimit,   ///< the limiter's |slope| - limit
+    CrossRelief,         ///< |P_A - P_B| - the cross-port relief setting
+    MakeUp,              ///< a line pressure minus the make-up valves' opening pressure
   };
   std::string name;  ///< e.g. "mesh 2 contact", "valve saturation", "relief A"
   Kind kind;

@@ -371,7 +371,8 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
   if (YAML::Node d = root["drive"]; d.IsDefined()) {
     doc.require_map(d, "drive");
     doc.reject_unknown_keys(d, "drive", {"supply_pressure", "return_pressure", "bulk_modulus", "displacement", "max_rate",
-                                         "rated_current", "operating_rate", "valve_damping_share", "relief_pressure"});
+                                         "rated_current", "operating_rate", "valve_damping_share", "relief_pressure",
+                                         "cross_relief_pressure", "makeup_cracking_pressure"});
     auto pos = [&](const char* key, double& out, double factor) {
       if (YAML::Node n = d[key]; n.IsDefined()) {
         const double v = doc.number(n, std::string("drive.") + key);
@@ -395,6 +396,11 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
     if (d["relief_pressure"].IsDefined()) {
       pos("relief_pressure", dd.relief_pressure, psi);
       dd.relief_conductance = 1e-9;  // m^3/s per Pa above the setting (a stiff relief)
+    }
+    pos("cross_relief_pressure", dd.cross_relief_pressure, psi);
+    if (YAML::Node n = d["makeup_cracking_pressure"]; n.IsDefined()) {
+      dd.makeup_cracking_pressure = doc.number(n, "drive.makeup_cracking_pressure") * psi;
+      if (dd.makeup_cracking_pressure < 0.0) doc.fail("drive.makeup_cracking_pressure", n, "expected a non-negative cracking pressure in psi");
     }
     if (!(dd.P_S > dd.P_R)) doc.fail("drive.supply_pressure", d, "supply pressure must exceed return pressure");
   }

@@ -52,3 +52,48 @@ TEST(HydraulicDrive, SwitchesSelectTheValveLeakageAndSpool) {
   EXPECT_EQ(ideal.spool_rate(1e-3, 0.0), 0.0);
   EXPECT_DOUBLE_EQ(ideal.motor_torque(PA, PB), d.displacement * (PA - PB));
 }
+
+namespace {
+// The drive's line equations at a closed (sqrt-orifice) valve with the motor turned
+// at a constant rate, integrated by RK4 to their plateau.
+std::pair<double, double> plateau(const HydraulicDrive& drive, double w, double PA, double PB) {
+  const double dt = 2e-5;
+  for (int k = 0; k < 200000; ++k) {
+    auto f = [&](double a, double b) { return drive.pressure_rates(0.0, w, a, b); };
+    const PressureRates k1 = f(PA, PB), k2 = f(PA + 0.5 * dt * k1.dP_A, PB + 0.5 * dt * k1.dP_B),
+                        k3 = f(PA + 0.5 * dt * k2.dP_A, PB + 0.5 * dt * k2.dP_B), k4 = f(PA + dt * k3.dP_A, PB + dt * k3.dP_B);
+    PA += dt / 6 * (k1.dP_A + 2 * k2.dP_A + 2 * k3.dP_A + k4.dP_A);
+    PB += dt / 6 * (k1.dP_B + 2 * k2.dP_B + 2 * k3.dP_B + k4.dP_B);
+  }
+  return {PA, PB};
+}
+}  // namespace
+
+TEST(HydraulicDrive, ReliefAndMakeUpHoldTheLinesAtTheirClosedFormPlateaus) {
+  // A load driving the motor against a closed valve: line B is compressed, line A
+  // emptied. With a relief to return and make-up check valves, B settles where the
+  // relief passes the motor flow, P_relief + V w / K_rel, and A where the make-up
+  // valve feeds it, P_R - P_crack - V w / K_mk (leakage off: the plateaus are exact).
+  const double psi = 6894.757293168361, w = 5.0;
+  DriveDesign d;
+  d.relief_pressure = 2500 * psi;
+  d.relief_conductance = 1e-9;
+  d.makeup_cracking_pressure = 5 * psi;
+  const auto m = antservo::model::load_model("dsn70m-elevation");
+  const PhysicalDrive p = calibrate(m.J_m, m.omega_m, m.D_over_C, d);
+  const HydraulicDrive drive(p, p.calibration_rate, {false, false, 0.0});
+  const double Pm = drive.mid_pressure(), Vw = p.displacement * w;
+  const auto [PA, PB] = plateau(drive, w, Pm, Pm);
+  // measured: 2.9e-10 and 2.3e-12 psi off the closed forms after 4 s
+  EXPECT_NEAR(PB, d.relief_pressure + Vw / d.relief_conductance, 3e-9 * psi);
+  EXPECT_NEAR(PA, d.P_R - d.makeup_cracking_pressure - Vw / d.makeup_conductance, 3e-9 * psi);
+  // Cross-port relief alone: the difference settles at its setting plus V w / K_x.
+  DriveDesign x;
+  x.cross_relief_pressure = 3000 * psi;
+  const PhysicalDrive px = calibrate(m.J_m, m.omega_m, m.D_over_C, x);
+  const HydraulicDrive cross(px, px.calibration_rate, {false, false, 0.0});
+  const auto [QA, QB] = plateau(cross, w, Pm, Pm);
+  // measured: 3.7e-11 and 1.7e-9 psi
+  EXPECT_NEAR(QB - QA, x.cross_relief_pressure + Vw / x.cross_relief_conductance, 3e-9 * psi);
+  EXPECT_NEAR(0.5 * (QA + QB), Pm, 1.5e-8 * psi);  // a closed circuit: the mean level stays
+}

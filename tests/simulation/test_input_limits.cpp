@@ -229,3 +229,31 @@ TEST(ContractTables, OneMachineRunsWithTheInputsOfEachRun) {
   rkm.inputs = &b;
   EXPECT_THROW(simulation::simulate(shared, rkm, [](const multibody::MachineSample&) {}), InputError);
 }
+
+TEST(PressurePhysics, MakeUpValvesKeepTheSaturatedSlewsLinesAboveTheirClosedFormFloor) {
+  // The shipped 10 deg saturating slew drives line A to -372 psi without make-up
+  // valves. With them (cracking 5 psi below the 50 psi return), a line can fall
+  // below the opening pressure P_mk only by the flow they pass over their
+  // conductance: P >= P_mk - V max|w| / K_mk (w the motor rate). Measured: 37.9 psi
+  // minimum against a floor of about 18 psi.
+  const double psi = 6894.757293168361;
+  simulation::Scenario sc = simulation::load_scenario(std::string(ANTSERVO_SOURCE_DIR) + "/config/scenarios/slew-70m-elevation-saturating.yaml",
+                                                      {{"drive.makeup_cracking_pressure", "5"}});
+  const auto params = simulation::machine_parameters(sc);
+  const multibody::AxisMachine machine(params, sc.inputs());
+  double min_p = 1e30, max_w = 0.0, min_p_off = 1e30;
+  const auto res = simulation::simulate(machine, sc.simulation, [&](const multibody::MachineSample& s) {
+    min_p = std::min({min_p, s.P_A, s.P_B});
+    max_w = std::max(max_w, std::abs(s.tachometer));
+  });
+  ASSERT_TRUE(res.completed) << res.stop_reason;
+  const double P_mk = params.drive.line.makeup_pressure;
+  EXPECT_NEAR(P_mk, 45 * psi, 1e-9 * psi);
+  EXPECT_GE(min_p, P_mk - params.drive.displacement * max_w / params.drive.line.makeup_conductance);
+  EXPECT_LT(min_p, P_mk);  // the valves did open
+  simulation::Scenario off = simulation::load_scenario(std::string(ANTSERVO_SOURCE_DIR) + "/config/scenarios/slew-70m-elevation-saturating.yaml");
+  const auto p_off = simulation::machine_parameters(off);
+  const multibody::AxisMachine m_off(p_off, off.inputs());
+  simulation::simulate(m_off, off.simulation, [&](const multibody::MachineSample& s) { min_p_off = std::min({min_p_off, s.P_A, s.P_B}); });
+  EXPECT_LT(min_p_off, -300 * psi);  // without them: below absolute zero (issue: -372 psi)
+}
