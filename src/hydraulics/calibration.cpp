@@ -40,6 +40,8 @@ model::ValidationIssues DriveDesign::validate() const {
     check_range(out, "makeup_cracking_pressure", makeup_cracking_pressure, 0.0, P_R, "cracking pressure in Pa, at most the return pressure");
   if (!std::isfinite(makeup_cracking_pressure)) out.push_back({"makeup_cracking_pressure", model::value_text(makeup_cracking_pressure), "a finite pressure"});
   check_range(out, "makeup_conductance", makeup_conductance, 0.0, 1.0, "conductance in m^3/s per Pa");
+  check_range(out, "air_fraction", air_fraction, 0.0, 0.2, "entrained-air volume fraction at atmospheric pressure");
+  check_range(out, "polytropic_index", polytropic_index, 1.0, 1.4, "polytropic index of the air (1 isothermal to 1.4 adiabatic)");
   return out;
 }
 
@@ -86,6 +88,23 @@ PhysicalDrive calibrate(double J_m, double omega_m, double D_over_C, const Drive
   p.line.leakage = std::max(0.0, leakage);
   p.line.relief_pressure = d.relief_pressure;
   p.line.relief_conductance = d.relief_conductance;
+  if (d.air_fraction > 0.0) {
+    // beta_L such that the mixture's modulus at the mean pressure is the design value.
+    hydraulics::EntrainedAir air;
+    air.fraction = d.air_fraction;
+    air.polytropic_index = d.polytropic_index;
+    air.liquid_bulk_modulus = 1.0;  // placeholder, the air term alone first
+    const double pm = 0.5 * (d.P_S + d.P_R);
+    const double pa = pm + air.p_atm - air.vapour_pressure, p0 = air.p_atm - air.vapour_pressure;
+    const double a = air.fraction * std::pow(p0 / pa, 1.0 / air.polytropic_index);
+    const double alpha = a / (a + 1.0 - air.fraction);
+    const double inv_liquid = (1.0 / d.bulk_modulus - alpha / (air.polytropic_index * pa)) / (1.0 - alpha);
+    if (!(inv_liquid > 0.0))
+      throw CalibrationError("an air fraction of " + std::to_string(d.air_fraction) + " makes the oil softer at the mean pressure than the "
+                             "design bulk modulus: lower the air fraction or the bulk modulus");
+    air.liquid_bulk_modulus = 1.0 / inv_liquid;
+    p.line.air = air;
+  }
   p.line.cross_relief_pressure = d.cross_relief_pressure;
   p.line.cross_relief_conductance = d.cross_relief_pressure > 0.0 ? d.cross_relief_conductance : 0.0;
   p.line.makeup_pressure = d.P_R - std::max(0.0, d.makeup_cracking_pressure);

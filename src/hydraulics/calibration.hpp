@@ -69,6 +69,12 @@ struct DriveDesign {
   /// m^3/s / Pa: assumed, sized so that the make-up valves pass the valve's rated flow
   /// (3.8e-3 m^3/s) 25 psi beyond cracking, as a check valve sized for the circuit does.
   double makeup_conductance = 2e-8;
+  /// Entrained air as a volume fraction at atmospheric pressure (0: a constant bulk
+  /// modulus, the report's). With air, bulk_modulus is the effective value at the
+  /// mean line pressure (P_S + P_R)/2, where the calibration holds, and the liquid's
+  /// beta_L follows from it (hydraulics::EntrainedAir). Typical: 0.1 % to 2 % (assumed).
+  double air_fraction = 0.0;
+  double polytropic_index = 1.4;
 
   /// Every broken rule, empty when usable; field names are the scenario's drive.*
   /// keys, values SI. Ranges a real servo drive can have: supply up to 1e8 Pa

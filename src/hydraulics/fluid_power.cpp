@@ -56,8 +56,26 @@ double makeup_flow(const LineParameters& l, double p) {
   return l.makeup_conductance * (l.makeup_pressure - p);
 }
 
+double effective_bulk_modulus(const EntrainedAir& air, double p) {
+  if (air.fraction <= 0.0) return air.liquid_bulk_modulus;
+  const double pa = p + air.p_atm - air.vapour_pressure;  // above vapour pressure, Pa
+  const double p0 = air.p_atm - air.vapour_pressure;
+  if (!(pa > 0.0)) return 0.0;
+  const double a = air.fraction * std::pow(p0 / pa, 1.0 / air.polytropic_index);
+  const double alpha = a / (a + 1.0 - air.fraction);
+  return 1.0 / ((1.0 - alpha) / air.liquid_bulk_modulus + alpha / (air.polytropic_index * pa));
+}
+
 PressureRates line_pressure_rates(const LineParameters& l, double displacement, const PortFlows& q,
                                   double motor_rate, double P_A, double P_B) {
+  if (l.air.fraction > 0.0) {  // each line's compliance at its own pressure
+    LineParameters a = l, b = l;
+    a.air.fraction = b.air.fraction = 0.0;
+    a.bulk_modulus = effective_bulk_modulus(l.air, P_A);
+    b.bulk_modulus = effective_bulk_modulus(l.air, P_B);
+    return {line_pressure_rates(a, displacement, q, motor_rate, P_A, P_B).dP_A,
+            line_pressure_rates(b, displacement, q, motor_rate, P_A, P_B).dP_B};
+  }
   const double C_l = l.volume / l.bulk_modulus;
   const double leak = l.leakage * (P_A - P_B);
   const double motor = displacement * motor_rate;

@@ -39,6 +39,30 @@ PortFlows servovalve_flows(const ServovalveParameters& v, double current, double
 /// Clamps the valve current to its limit.
 double limit_current(double current, double limit);
 
+/// Oil with entrained (undissolved) air, for a pressure-dependent effective bulk
+/// modulus. The mixture of liquid (bulk modulus beta_L) and air whose volume fraction
+/// at atmospheric pressure is alpha_0, the air compressed polytropically
+/// (P V^n = const), has at absolute pressure P
+///     alpha(P) = a / (a + 1 - alpha_0),  a = alpha_0 (p_0 / (P - P_v))^(1/n),
+///     1 / beta_e = (1 - alpha) / beta_L + alpha / (n (P - P_v)),
+/// the lumped mixture model of the fluid-power texts (e.g. M. G. Rabie, Fluid Power
+/// Engineering, McGraw-Hill 2009, sec. 2.4, with the air fraction there held at its
+/// atmospheric value; the pressure-dependent fraction as surveyed by H. Gholizadeh,
+/// R. Burton and G. Schoenau, "Fluid bulk modulus: a literature survey", Int. J.
+/// Fluid Power 12(3), 2011). P_v (the vapour pressure, assumed 1 kPa) replaces
+/// absolute zero: as P falls towards it the mixture becomes all gas, beta_e -> n (P -
+/// P_v) -> 0, and a line emptied at a finite flow approaches P_v without reaching it.
+/// Gauge pressures (the machine's) are converted with p_atm.
+struct EntrainedAir {
+  double fraction = 0.0;             ///< alpha_0 at atmospheric pressure (0: no air)
+  double polytropic_index = 1.4;     ///< n: 1 isothermal (slow), 1.4 adiabatic (fast)
+  double liquid_bulk_modulus = 0.0;  ///< beta_L, Pa
+  double p_atm = 101325.0;           ///< Pa, gauge to absolute
+  double vapour_pressure = 1000.0;   ///< P_v, Pa absolute (assumed: mineral oil's is well below)
+};
+/// beta_e at gauge pressure p (Pa); beta_L when there is no air.
+double effective_bulk_modulus(const EntrainedAir& air, double p);
+
 struct LineParameters {
   double volume = 0.0;        ///< oil volume of one line (A or B) with the motor chambers, m^3
   double bulk_modulus = 0.0;  ///< effective bulk modulus of oil and hose, Pa
@@ -54,6 +78,9 @@ struct LineParameters {
   /// pressure less the cracking pressure).
   double makeup_pressure = 0.0;     ///< Pa; used when makeup_conductance > 0
   double makeup_conductance = 0.0;  ///< m^3/s / Pa below makeup_pressure (0: none)
+  /// Entrained air (0: the bulk modulus is the constant bulk_modulus). See
+  /// effective_bulk_modulus: with air the compliance rises as the pressure falls.
+  EntrainedAir air;
 };
 
 /// Flow through a relief valve to return when p exceeds its setting.

@@ -372,7 +372,7 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
     doc.require_map(d, "drive");
     doc.reject_unknown_keys(d, "drive", {"supply_pressure", "return_pressure", "bulk_modulus", "displacement", "max_rate",
                                          "rated_current", "operating_rate", "valve_damping_share", "relief_pressure",
-                                         "cross_relief_pressure", "makeup_cracking_pressure"});
+                                         "cross_relief_pressure", "makeup_cracking_pressure", "air_fraction", "polytropic_index"});
     auto pos = [&](const char* key, double& out, double factor) {
       if (YAML::Node n = d[key]; n.IsDefined()) {
         const double v = doc.number(n, std::string("drive.") + key);
@@ -398,6 +398,8 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
       dd.relief_conductance = 1e-9;  // m^3/s per Pa above the setting (a stiff relief)
     }
     pos("cross_relief_pressure", dd.cross_relief_pressure, psi);
+    if (YAML::Node n = d["air_fraction"]; n.IsDefined()) dd.air_fraction = doc.number(n, "drive.air_fraction");
+    if (YAML::Node n = d["polytropic_index"]; n.IsDefined()) dd.polytropic_index = doc.number(n, "drive.polytropic_index");
     if (YAML::Node n = d["makeup_cracking_pressure"]; n.IsDefined()) {
       dd.makeup_cracking_pressure = doc.number(n, "drive.makeup_cracking_pressure") * psi;
       if (dd.makeup_cracking_pressure < 0.0) doc.fail("drive.makeup_cracking_pressure", n, "expected a non-negative cracking pressure in psi");

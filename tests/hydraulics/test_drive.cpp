@@ -97,3 +97,56 @@ TEST(HydraulicDrive, ReliefAndMakeUpHoldTheLinesAtTheirClosedFormPlateaus) {
   EXPECT_NEAR(QB - QA, x.cross_relief_pressure + Vw / x.cross_relief_conductance, 3e-9 * psi);
   EXPECT_NEAR(0.5 * (QA + QB), Pm, 1.5e-8 * psi);  // a closed circuit: the mean level stays
 }
+
+TEST(EntrainedAir, MixtureModulusClosedForms) {
+  EntrainedAir air;
+  air.fraction = 0.01;
+  air.polytropic_index = 1.4;
+  air.liquid_bulk_modulus = 1.6e9;
+  const double p0 = air.p_atm - air.vapour_pressure;
+  // At atmospheric pressure (gauge 0) the air fraction is alpha_0 itself.
+  EXPECT_NEAR(effective_bulk_modulus(air, 0.0), 1.0 / (0.99 / 1.6e9 + 0.01 / (1.4 * p0)), 1e-9 * 1.6e9);
+  // High pressure: the air is compressed away, beta_e -> beta_L (1 % air, 1e8 Pa: within 0.1 %).
+  EXPECT_GT(effective_bulk_modulus(air, 1e8) / 1.6e9, 0.999);
+  // Near vapour pressure the mixture is all gas: beta_e -> n (P - P_v), no singularity.
+  // (1 - alpha) falls like (P - P_v)^(1/n): at 1e-6 Pa above P_v it is 1.4e-6.
+  const double eps = 1e-6;  // Pa above vapour pressure
+  EXPECT_NEAR(effective_bulk_modulus(air, air.vapour_pressure - air.p_atm + eps) / (1.4 * eps), 1.0, 1e-5);
+  EXPECT_EQ(effective_bulk_modulus(air, -air.p_atm), 0.0);  // at absolute zero: no stiffness at all
+  // Rising with pressure, and air-free oil is the liquid's modulus.
+  double prev = 0.0;
+  for (double p = -1e5 + 2000.0; p < 3e7; p *= (p < 0 ? 0.5 : 3.0), p += (p < 1e3 ? 5e4 : 0.0)) {
+    const double b = effective_bulk_modulus(air, p);
+    EXPECT_GT(b, prev) << p;
+    prev = b;
+  }
+  air.fraction = 0.0;
+  EXPECT_EQ(effective_bulk_modulus(air, 123.0), 1.6e9);
+}
+
+TEST(EntrainedAir, CalibratedAtTheMeanPressureAndALineDrainedApproachesVapourPressure) {
+  const auto m = antservo::model::load_model("dsn70m-elevation");
+  DriveDesign d;
+  d.air_fraction = 0.005;
+  const PhysicalDrive p = calibrate(m.J_m, m.omega_m, m.D_over_C, d);
+  const double Pm = 0.5 * (d.P_S + d.P_R);
+  EXPECT_NEAR(effective_bulk_modulus(p.line.air, Pm), d.bulk_modulus, 1e-9 * d.bulk_modulus);  // the design value holds there
+  EXPECT_GT(p.line.air.liquid_bulk_modulus, d.bulk_modulus);
+  EXPECT_NEAR(linearize(p, p.calibration_rate).omega_m, m.omega_m, 1e-12);
+  // A motor turned against the closed valve empties line A: its pressure falls
+  // towards vapour pressure as the air expands, and never below it.
+  const HydraulicDrive drive(p, p.calibration_rate, {false, false, 0.0});
+  const double floor = p.line.air.vapour_pressure - p.line.air.p_atm;  // gauge
+  double PA = Pm, PB = Pm, lowest = PA;
+  const double dt = 1e-3, w = 100.0;
+  for (int k = 0; k < 200000; ++k) {  // 200 s, RK4
+    auto f = [&](double a, double b) { return drive.pressure_rates(0.0, w, a, b); };
+    const PressureRates k1 = f(PA, PB), k2 = f(PA + 0.5 * dt * k1.dP_A, PB + 0.5 * dt * k1.dP_B),
+                        k3 = f(PA + 0.5 * dt * k2.dP_A, PB + 0.5 * dt * k2.dP_B), k4 = f(PA + dt * k3.dP_A, PB + dt * k3.dP_B);
+    PA += dt / 6 * (k1.dP_A + 2 * k2.dP_A + 2 * k3.dP_A + k4.dP_A);
+    PB += dt / 6 * (k1.dP_B + 2 * k2.dP_B + 2 * k3.dP_B + k4.dP_B);
+    lowest = std::min(lowest, PA);
+    ASSERT_GT(PA, floor) << "t = " << k * dt;
+  }
+  EXPECT_LT(lowest - floor, 1e3);  // it did get there (within 1 kPa)
+}
