@@ -138,14 +138,23 @@ int run_simulate(int argc, char** argv) {
     w.field("end_time_s", res.end_time).field("duration_s", sc.simulation.duration);
     if (!res.completed) w.field("stop_reason", res.stop_reason);
     w.field("units", "angles mdeg at the axis, pressure psi, current mA, energy J");
+    std::string group;  // the nested object a dotted name opens ("hydraulics.min_pressure_psia")
     for (const auto& f : simulation::summary_fields()) {  // the summary's table: simulation/output_table.cpp
       const std::optional<double> v = f.value(sum);
-      w.key(f.name);
+      const auto dot = f.name.find('.');
+      const std::string g = dot == std::string::npos ? "" : f.name.substr(0, dot);
+      if (g != group) {
+        if (!group.empty()) w.end_object();
+        if (!g.empty()) w.key(g).begin_object();
+        group = g;
+      }
+      w.key(dot == std::string::npos ? f.name : f.name.substr(dot + 1));
       if (!v) w.null();
       else if (f.kind == simulation::SummaryField::Kind::Integer) w.value(static_cast<long>(*v));
       else if (f.kind == simulation::SummaryField::Kind::Boolean) w.value(*v != 0.0);
       else w.value(*v);
     }
+    if (!group.empty()) w.end_object();
     w.key("drive").begin_object();  // every derived drive number with its source (simulation/drive_figures.hpp)
     for (const auto& f : drive) {
       w.key(f.key).begin_object().field("value", f.value).field("source", f.source).end_object();

@@ -78,6 +78,12 @@ std::vector<SummaryField> make_fields() {
       {"energy_residual_J", K::Number, [](const S& s) { return std::optional<double>(s.energy_residual_J); }},
       {"energy_throughput_J", K::Number, [](const S& s) { return std::optional<double>(s.energy_throughput_J); }},
       {"energy_residual_relative", K::Number, [](const S& s) { return std::optional<double>(s.energy_residual_relative); }},
+      // a dotted name is a field of a nested object in summary.json ("hydraulics": {...})
+      {"hydraulics.min_pressure_psia", K::Number, [](const S& s) { return std::optional<double>(s.min_pressure_psia); }},
+      {"hydraulics.max_pressure_psia", K::Number, [](const S& s) { return std::optional<double>(s.max_pressure_psia); }},
+      {"hydraulics.cavitation_time_s", K::Number, [](const S& s) { return std::optional<double>(s.cavitation_time_s); }},
+      {"hydraulics.check_valve_flow_time_s", K::Number, [](const S& s) { return std::optional<double>(s.check_valve_flow_time_s); }},
+      {"hydraulics.relief_time_s", K::Number, [](const S& s) { return std::optional<double>(s.relief_time_s); }},
   };
 }
 }  // namespace

@@ -11,7 +11,8 @@ RunSummarizer::RunSummarizer(const Scenario& scenario, const multibody::MachineP
     : sc_(scenario),
       N_(params.gear_ratio),
       to_mdeg_(units::kRadToMdeg / params.gear_ratio),
-      current_limit_(params.drive.valve.current_limit) {}
+      current_limit_(params.drive.valve.current_limit),
+      line_(params.drive.line) {}
 
 double RunSummarizer::encoder_error_mdeg(const multibody::MachineSample& s) const {
   return (s.position_command - s.encoder_angle) * to_mdeg_;
@@ -34,6 +35,18 @@ void RunSummarizer::add(const multibody::MachineSample& s) {
   const double enc = encoder_error_mdeg(s), ac = autocollimator_error_mdeg(s);
   if (prev_saturated_) time_saturated_ += s.time - last_time_;
   prev_saturated_ = s.saturated;
+  // Pressure events over the interval, from the state at its start (as saturation).
+  const double dt = s.time - last_time_;
+  if (prev_cavitating_) cavitation_ += dt;
+  if (prev_check_) check_flow_ += dt;
+  if (prev_relief_) relief_ += dt;
+  const double lo = std::min(s.P_A, s.P_B), hi = std::max(s.P_A, s.P_B);
+  min_p_ = std::min(min_p_, lo);
+  max_p_ = std::max(max_p_, hi);
+  prev_cavitating_ = lo + line_.air.p_atm <= line_.air.vapour_pressure + units::kPsiToPa;
+  prev_check_ = line_.makeup_conductance > 0.0 && lo < line_.makeup_pressure;
+  prev_relief_ = (line_.relief_pressure > 0.0 && hi > line_.relief_pressure) ||
+                 (line_.cross_relief_pressure > 0.0 && std::abs(s.P_A - s.P_B) > line_.cross_relief_pressure);
   last_time_ = s.time;
   peak_enc_ = std::max(peak_enc_, std::abs(enc));
   peak_ac_ = std::max(peak_ac_, std::abs(ac));
@@ -52,6 +65,11 @@ void RunSummarizer::add(const multibody::MachineSample& s) {
 
 RunSummary RunSummarizer::finish(const SimulationResult& res) const {
   RunSummary r;
+  r.min_pressure_psia = (min_p_ + line_.air.p_atm) / units::kPsiToPa;
+  r.max_pressure_psia = (max_p_ + line_.air.p_atm) / units::kPsiToPa;
+  r.cavitation_time_s = cavitation_;
+  r.check_valve_flow_time_s = check_flow_;
+  r.relief_time_s = relief_;
   r.completed = res.completed;
   r.end_time_s = res.end_time;
   const double n = static_cast<double>(std::max<long>(n_, 1));

@@ -33,6 +33,11 @@ struct RunSummary {
   /// no saturation and no backlash opening
   bool stayed_linear = false;
   double energy_residual_J = 0.0, energy_throughput_J = 0.0, energy_residual_relative = 0.0;
+  /// Line pressures, absolute (gauge + 1 atm), psia; and the time any line spends
+  /// within 1 psi of vapour pressure, any make-up valve passes flow, and any relief
+  /// valve (to return or cross-port) passes flow, s (from the samples).
+  double min_pressure_psia = 0.0, max_pressure_psia = 0.0;
+  double cavitation_time_s = 0.0, check_valve_flow_time_s = 0.0, relief_time_s = 0.0;
 };
 
 class RunSummarizer {
@@ -57,6 +62,10 @@ class RunSummarizer {
   double peak_pressure_ = 0, peak_load_pressure_ = 0, peak_current_ = 0;
   double time_saturated_ = 0, max_rate_asked_ = 0, last_time_ = 0, worst_residual_ = 0, throughput_ = 0;
   bool prev_saturated_ = false;
+  hydraulics::LineParameters line_;
+  double min_p_ = 1e300, max_p_ = -1e300;  // gauge Pa
+  double cavitation_ = 0, check_flow_ = 0, relief_ = 0;
+  bool prev_cavitating_ = false, prev_check_ = false, prev_relief_ = false;
   std::vector<std::pair<double, double>> encoder_rates_;  // (t, motor rad/s)
 };
 

@@ -9,6 +9,7 @@
 #include "hydraulics/calibration.hpp"
 #include "model/model_loader.hpp"
 #include "multibody/axis_machine.hpp"
+#include "simulation/run_summary.hpp"
 #include "simulation/scenario.hpp"
 #include "simulation/simulate.hpp"
 
@@ -242,11 +243,17 @@ TEST(PressurePhysics, MakeUpValvesKeepTheSaturatedSlewsLinesAboveTheirClosedForm
   const auto params = simulation::machine_parameters(sc);
   const multibody::AxisMachine machine(params, sc.inputs());
   double min_p = 1e30, max_w = 0.0, min_p_off = 1e30;
+  simulation::RunSummarizer summary(sc, params);
   const auto res = simulation::simulate(machine, sc.simulation, [&](const multibody::MachineSample& s) {
+    summary.add(s);
     min_p = std::min({min_p, s.P_A, s.P_B});
     max_w = std::max(max_w, std::abs(s.tachometer));
   });
   ASSERT_TRUE(res.completed) << res.stop_reason;
+  const simulation::RunSummary sum = summary.finish(res);
+  EXPECT_NEAR(sum.min_pressure_psia, (min_p + 101325.0) / psi, 1e-9);  // gauge + 1 atm
+  EXPECT_EQ(sum.cavitation_time_s, 0.0);
+  EXPECT_GT(sum.check_valve_flow_time_s, 0.0);
   const double P_mk = params.drive.line.makeup_pressure;
   EXPECT_NEAR(P_mk, 45 * psi, 1e-9 * psi);
   EXPECT_GE(min_p, P_mk - params.drive.displacement * max_w / params.drive.line.makeup_conductance);
@@ -254,6 +261,14 @@ TEST(PressurePhysics, MakeUpValvesKeepTheSaturatedSlewsLinesAboveTheirClosedForm
   simulation::Scenario off = simulation::load_scenario(std::string(ANTSERVO_SOURCE_DIR) + "/config/scenarios/slew-70m-elevation-saturating.yaml");
   const auto p_off = simulation::machine_parameters(off);
   const multibody::AxisMachine m_off(p_off, off.inputs());
-  simulation::simulate(m_off, off.simulation, [&](const multibody::MachineSample& s) { min_p_off = std::min({min_p_off, s.P_A, s.P_B}); });
+  simulation::RunSummarizer summary_off(off, p_off);
+  const auto res_off = simulation::simulate(m_off, off.simulation, [&](const multibody::MachineSample& s) {
+    summary_off.add(s);
+    min_p_off = std::min({min_p_off, s.P_A, s.P_B});
+  });
   EXPECT_LT(min_p_off, -300 * psi);  // without them: below absolute zero (issue: -372 psi)
+  const simulation::RunSummary so = summary_off.finish(res_off);
+  EXPECT_LT(so.min_pressure_psia, 0.0);  // the summary says so
+  EXPECT_GT(so.cavitation_time_s, 0.1);  // measured 0.22 s within 1 psi of vapour pressure or below
+  EXPECT_EQ(so.check_valve_flow_time_s, 0.0);
 }
