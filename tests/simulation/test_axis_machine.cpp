@@ -119,6 +119,16 @@ multibody::MachineOptions backlash_options(double P_ct_psi) {
   return o;
 }
 
+/// The energy test's run: sqrt orifice, backlash, a wind step that opens meshes and
+/// a rate step that saturates, on the 70-m elevation axis.
+SimRun energy_run(const multibody::MachineOptions& o) {
+  const auto params = multibody::machine_parameters(model::load_model("dsn70m-elevation"), {}, hydraulics::DriveDesign{}, o);
+  multibody::MachineInputs in;
+  in.rate_command = [](double t) { return t < 0.5 ? 0.0 : 200.0; };
+  in.wind_torque = [](double t) { return t < 1.0 ? 0.0 : 60.0; };
+  return run(params, in, 3.0);
+}
+
 }  // namespace
 
 TEST(AxisMachine, EnergyBalanceWithBacklashAndSaturation) {
@@ -127,11 +137,7 @@ TEST(AxisMachine, EnergyBalanceWithBacklashAndSaturation) {
   for (bool housing : {false, true}) {
     auto o = backlash_options(1000);
     o.housing_acceleration = housing;
-    const auto params = multibody::machine_parameters(model::load_model("dsn70m-elevation"), {}, hydraulics::DriveDesign{}, o);
-    multibody::MachineInputs in;
-    in.rate_command = [](double t) { return t < 0.5 ? 0.0 : 200.0; };
-    in.wind_torque = [](double t) { return t < 1.0 ? 0.0 : 60.0; };
-    const SimRun r = run(params, in, 3.0);
+    const SimRun r = energy_run(o);
     ASSERT_TRUE(r.result.completed) << r.result.stop_reason;
     const auto& first = r.samples.front();
     const auto& last = r.samples.back();
@@ -720,11 +726,7 @@ TEST(AxisMachine, HuntCrossleyContactClosesTheEnergyBalanceAndLinearizesLikeTheL
   // the same linearization (c_hc matches the linear damping at the preload).
   auto o = backlash_options(1000);
   o.hunt_crossley_contact = true;
-  const auto params = multibody::machine_parameters(model::load_model("dsn70m-elevation"), {}, hydraulics::DriveDesign{}, o);
-  multibody::MachineInputs in;
-  in.rate_command = [](double t) { return t < 0.5 ? 0.0 : 200.0; };
-  in.wind_torque = [](double t) { return t < 1.0 ? 0.0 : 60.0; };
-  const SimRun r = run(params, in, 3.0);
+  const SimRun r = energy_run(o);
   ASSERT_TRUE(r.result.completed) << r.result.stop_reason;
   double worst = 0.0;
   for (const auto& s : r.samples) worst = std::max(worst, std::abs(s.energy_residual(r.samples.front())));
