@@ -109,13 +109,26 @@ int run_linearize(int argc, char** argv) {
     std::cout << "% B = df/dv, v an offset on the " << (lin.position_input ? "position command (motor rad)" : "rate command (motor rad/s)")
               << "\n";
     report::write_octave_matrix(std::cout, "B", lin.B);
+    std::cout << "% B_wind = df/dw, w a wind torque on the bullgear (N m at the motor shaft)\n";
+    report::write_octave_matrix(std::cout, "B_wind", lin.B_wind);
     std::cout << "% C: tachometer, encoder rate, autocollimator rate (motor rad/s)\n";
     report::write_octave_matrix(std::cout, "C", lin.C);
+    // The state table (AxisMachine::state_table): y's entries by name, with their SI units.
+    std::cout << "state_names = {";
+    for (std::size_t i = 0; i < machine.state_table().size(); ++i) std::cout << (i ? ", " : "") << "'" << machine.state_table()[i].name << "'";
+    std::cout << "};\nstate_units = {";
+    for (std::size_t i = 0; i < machine.state_table().size(); ++i) std::cout << (i ? ", " : "") << "'" << machine.state_table()[i].unit << "'";
+    std::cout << "};\n";
     return kExitOk;
   }
   if (format == "json") {
     report::JsonWriter w(std::cout);
     w.begin_object().field("scenario", sc.name).field("time_s", res.end_time).field("states", static_cast<int>(lin.A.rows()));
+    w.key("state_names").begin_array();
+    for (const auto& st : machine.state_table()) w.value(st.name);
+    w.end_array().key("state_units").begin_array();
+    for (const auto& st : machine.state_table()) w.value(st.unit);
+    w.end_array();
     w.field("worst_relative_error", worst);
     w.field("input", input_name).field("reference", std::string("analytic ") + reference_name);
     w.key("frequency_response_worst_relative_difference").begin_object();

@@ -258,3 +258,18 @@ TEST(CliDrive, DescribeAndTheSummarysDriveBlockGiveEveryNumberWithItsSource) {
   EXPECT_EQ(both.code, 3) << both.out;
   EXPECT_TRUE(contains(both.out, "either as operating_rate or as valve_damping_share")) << both.out;
 }
+
+TEST(CliExports, LinearizeNamesItsStatesFromTheStateTable) {
+  const std::string slow = std::string(ANTSERVO_SOURCE_DIR) + "/config/scenarios/linearize-70m-elevation-slow-slew.yaml";
+  const CliRun j = run("linearize " + slow + " --format json");
+  ASSERT_EQ(j.code, 0) << j.out;
+  const YAML::Node n = YAML::Load(j.stdout_text);
+  ASSERT_EQ(n["state_names"].size(), n["states"].as<std::size_t>());
+  ASSERT_EQ(n["state_units"].size(), n["states"].as<std::size_t>());
+  EXPECT_EQ(n["state_names"][0].as<std::string>(), "q bullgear");
+  EXPECT_EQ(n["state_units"][0].as<std::string>(), "rad");
+  const CliRun o = run("linearize " + slow + " --format octave");
+  ASSERT_EQ(o.code, 0) << o.out;
+  EXPECT_TRUE(contains(o.stdout_text, "state_names = {'q bullgear', 'q mode 1'")) << o.stdout_text.substr(0, 200);
+  EXPECT_TRUE(contains(o.stdout_text, "B_wind = [")) << o.stdout_text.substr(0, 200);
+}
