@@ -46,7 +46,12 @@ TEST(Servovalve, CriticalCenterFlowsAndCurrentLimit) {
 }
 
 TEST(Lines, ContinuityLeakageAndRelief) {
-  LineParameters l{0.01, 1e9, 1e-12, 25e6, 1e-9};
+  LineParameters l;
+  l.volume = 0.01;
+  l.bulk_modulus = 1e9;
+  l.leakage = 1e-12;
+  l.relief_pressure = 25e6;
+  l.relief_conductance = 1e-9;
   const PortFlows q{1e-4, -1e-4};
   const double V = 3e-5, w = 2.0;
   const PressureRates r = line_pressure_rates(l, V, q, w, 12e6, 8e6);
