@@ -46,16 +46,10 @@ model::ValidationIssues DriveDesign::validate() const {
 }
 
 PhysicalDrive calibrate(double J_m, double omega_m, double D_over_C, const DriveDesign& d) {
-  model::throw_if_invalid(d.validate(), "DriveDesign");
+  model::throw_if_invalid(d.validate(), "DriveDesign");  // the design's own rules; the model's values next
   require_positive(J_m, "J_m");
   require_positive(omega_m, "omega_m");
-  require_positive(d.displacement, "displacement");
-  require_positive(d.bulk_modulus, "bulk_modulus");
-  require_positive(d.P_S - d.P_R, "P_S - P_R");
-  require_positive(d.max_motor_rate, "max_motor_rate");
-  require_positive(d.rated_current, "rated_current");
   if (!(D_over_C >= 0.0)) throw CalibrationError("D/C must be non-negative");
-  if (!(d.operating_motor_rate >= 0.0)) throw CalibrationError("operating_motor_rate must be non-negative");
   const double V = d.displacement;
   const double C = V * V / (J_m * omega_m * omega_m);  // load-pressure compliance C_l/2
   const double D = D_over_C * C;
@@ -93,7 +87,6 @@ PhysicalDrive calibrate(double J_m, double omega_m, double D_over_C, const Drive
     hydraulics::EntrainedAir air;
     air.fraction = d.air_fraction;
     air.polytropic_index = d.polytropic_index;
-    air.liquid_bulk_modulus = 1.0;  // placeholder, the air term alone first
     const double pm = 0.5 * (d.P_S + d.P_R);
     const double pa = pm + air.p_atm - air.vapour_pressure, p0 = air.p_atm - air.vapour_pressure;
     const double a = air.fraction * std::pow(p0 / pa, 1.0 / air.polytropic_index);

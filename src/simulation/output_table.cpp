@@ -56,34 +56,37 @@ std::vector<TimeSeriesColumn> make_columns() {
 std::vector<SummaryField> make_fields() {
   using K = SummaryField::Kind;
   using S = RunSummary;
-  auto opt = [](const std::optional<double>& v) { return v; };
+  // A field of the summary as the table's getter: a number, a count, a flag or an optional number.
+  auto number = [](auto S::*m) { return [m](const S& s) { return std::optional<double>(s.*m); }; };
+  auto flag = [](bool S::*m) { return [m](const S& s) { return std::optional<double>(s.*m ? 1.0 : 0.0); }; };
+  auto optional = [](std::optional<double> S::*m) { return [m](const S& s) { return s.*m; }; };
   return {
-      {"peak_encoder_error_mdeg", K::Number, [](const S& s) { return std::optional<double>(s.peak_encoder_error_mdeg); }},
-      {"rms_encoder_error_mdeg", K::Number, [](const S& s) { return std::optional<double>(s.rms_encoder_error_mdeg); }},
-      {"peak_autocollimator_error_mdeg", K::Number, [](const S& s) { return std::optional<double>(s.peak_autocollimator_error_mdeg); }},
-      {"rms_autocollimator_error_mdeg", K::Number, [](const S& s) { return std::optional<double>(s.rms_autocollimator_error_mdeg); }},
-      {"rate_settling_time_s", K::OptionalNumber, [opt](const S& s) { return opt(s.rate_settling_time_s); }},
-      {"peak_pressure_psi", K::Number, [](const S& s) { return std::optional<double>(s.peak_pressure_psi); }},
-      {"peak_load_pressure_psi", K::Number, [](const S& s) { return std::optional<double>(s.peak_load_pressure_psi); }},
-      {"peak_valve_current_mA", K::Number, [](const S& s) { return std::optional<double>(s.peak_valve_current_mA); }},
-      {"valve_current_limit_mA", K::Number, [](const S& s) { return std::optional<double>(s.valve_current_limit_mA); }},
-      {"time_in_saturation_s", K::Number, [](const S& s) { return std::optional<double>(s.time_in_saturation_s); }},
-      {"saturation_entries", K::Integer, [](const S& s) { return std::optional<double>(s.saturation_entries); }},
-      {"backlash_openings", K::Integer, [](const S& s) { return std::optional<double>(s.backlash_openings); }},
-      {"backlash_closings", K::Integer, [](const S& s) { return std::optional<double>(s.backlash_closings); }},
-      {"control_mesh_openings", K::Integer, [](const S& s) { return std::optional<double>(s.control_mesh_openings); }},
-      {"events_located", K::Boolean, [](const S& s) { return std::optional<double>(s.events_located ? 1.0 : 0.0); }},
-      {"first_backlash_opening_s", K::OptionalNumber, [opt](const S& s) { return opt(s.first_backlash_opening_s); }},
-      {"stayed_linear", K::Boolean, [](const S& s) { return std::optional<double>(s.stayed_linear ? 1.0 : 0.0); }},
-      {"energy_residual_J", K::Number, [](const S& s) { return std::optional<double>(s.energy_residual_J); }},
-      {"energy_throughput_J", K::Number, [](const S& s) { return std::optional<double>(s.energy_throughput_J); }},
-      {"energy_residual_relative", K::Number, [](const S& s) { return std::optional<double>(s.energy_residual_relative); }},
+      {"peak_encoder_error_mdeg", K::Number, number(&S::peak_encoder_error_mdeg)},
+      {"rms_encoder_error_mdeg", K::Number, number(&S::rms_encoder_error_mdeg)},
+      {"peak_autocollimator_error_mdeg", K::Number, number(&S::peak_autocollimator_error_mdeg)},
+      {"rms_autocollimator_error_mdeg", K::Number, number(&S::rms_autocollimator_error_mdeg)},
+      {"rate_settling_time_s", K::OptionalNumber, optional(&S::rate_settling_time_s)},
+      {"peak_pressure_psi", K::Number, number(&S::peak_pressure_psi)},
+      {"peak_load_pressure_psi", K::Number, number(&S::peak_load_pressure_psi)},
+      {"peak_valve_current_mA", K::Number, number(&S::peak_valve_current_mA)},
+      {"valve_current_limit_mA", K::Number, number(&S::valve_current_limit_mA)},
+      {"time_in_saturation_s", K::Number, number(&S::time_in_saturation_s)},
+      {"saturation_entries", K::Integer, number(&S::saturation_entries)},
+      {"backlash_openings", K::Integer, number(&S::backlash_openings)},
+      {"backlash_closings", K::Integer, number(&S::backlash_closings)},
+      {"control_mesh_openings", K::Integer, number(&S::control_mesh_openings)},
+      {"events_located", K::Boolean, flag(&S::events_located)},
+      {"first_backlash_opening_s", K::OptionalNumber, optional(&S::first_backlash_opening_s)},
+      {"stayed_linear", K::Boolean, flag(&S::stayed_linear)},
+      {"energy_residual_J", K::Number, number(&S::energy_residual_J)},
+      {"energy_throughput_J", K::Number, number(&S::energy_throughput_J)},
+      {"energy_residual_relative", K::Number, number(&S::energy_residual_relative)},
       // a dotted name is a field of a nested object in summary.json ("hydraulics": {...})
-      {"hydraulics.min_pressure_psia", K::Number, [](const S& s) { return std::optional<double>(s.min_pressure_psia); }},
-      {"hydraulics.max_pressure_psia", K::Number, [](const S& s) { return std::optional<double>(s.max_pressure_psia); }},
-      {"hydraulics.cavitation_time_s", K::Number, [](const S& s) { return std::optional<double>(s.cavitation_time_s); }},
-      {"hydraulics.check_valve_flow_time_s", K::Number, [](const S& s) { return std::optional<double>(s.check_valve_flow_time_s); }},
-      {"hydraulics.relief_time_s", K::Number, [](const S& s) { return std::optional<double>(s.relief_time_s); }},
+      {"hydraulics.min_pressure_psia", K::Number, number(&S::min_pressure_psia)},
+      {"hydraulics.max_pressure_psia", K::Number, number(&S::max_pressure_psia)},
+      {"hydraulics.cavitation_time_s", K::Number, number(&S::cavitation_time_s)},
+      {"hydraulics.check_valve_flow_time_s", K::Number, number(&S::check_valve_flow_time_s)},
+      {"hydraulics.relief_time_s", K::Number, number(&S::relief_time_s)},
   };
 }
 }  // namespace
