@@ -95,6 +95,15 @@ int run_assumptions(int argc, char** argv) {
       w.key("response_difference").begin_object();
       w.field("tachometer", r.response_difference[0]).field("encoder", r.response_difference[1]);
       w.field("autocollimator", r.response_difference[2]).end_object();
+      w.key("peak").begin_object();
+      for (int k = 0; k < 3; ++k) {
+        static const char* const names[3] = {"tachometer", "encoder", "autocollimator"};
+        w.key(names[k]).begin_object().field("frequency_shift_relative", r.peak_frequency_shift[k]);
+        if (std::isfinite(r.peak_height_shift_dB[k])) w.field("height_shift_dB", r.peak_height_shift_dB[k]);
+        else w.key("height_shift_dB").null();
+        w.field("undamped", r.peak_undamped[k]).end_object();
+      }
+      w.end_object();
       w.field("dominant_zeta_shift", r.dominant_zeta_shift).field("dominant_wn_shift_relative", r.dominant_wn_shift);
       w.field("structural_zeta_shift", r.structural_zeta_shift).field("structural_wn_shift_relative", r.structural_wn_shift);
       w.field("max_real_part_1_s", r.max_real_part).field("stable", r.stable);
@@ -104,8 +113,9 @@ int run_assumptions(int argc, char** argv) {
   } else {
     std::printf("%s (%s): each simplification switched at the operating point, against the analytic closed loop\n",
                 sc.name.c_str(), sc.model.name.c_str());
-    std::printf("%-9s %-30s %-52s %10s  %-26s %-26s %10s %10s %10s %9s %9s %9s %9s %10s\n", "rate", "assumption", "setting", "pole shift",
-                "at analytic pole", "moved to", "tach", "encoder", "autocoll.", "dzeta dom", "dwn dom", "dzeta str", "dwn str", "max Re");
+    std::printf("%-9s %-30s %-52s %10s  %-26s %-26s %10s %10s %10s %9s %9s %9s %9s %10s %9s %9s\n", "rate", "assumption", "setting", "pole shift",
+                "at analytic pole", "moved to", "tach", "encoder", "autocoll.", "dzeta dom", "dwn dom", "dzeta str", "dwn str", "max Re",
+                "peak df", "peak dB");
     for (const auto& r : results) {
       char rate[32] = "-";
       if (!r.operating_key.empty()) std::snprintf(rate, sizeof rate, "%.4g", r.operating_value);
@@ -114,16 +124,29 @@ int run_assumptions(int argc, char** argv) {
         rc = kExitFailure;
         continue;
       }
-      std::printf("%-9s %-30s %-52s %10.2e  %12.5g %12.5gj %12.5g %12.5gj %10.2e %10.2e %10.2e %9.2e %9.2e %9.2e %9.2e %10.3g%s\n", rate,
+      // the peaks: the largest shifts over the three outputs ("undamped" where a peak has no height)
+      double df = 0.0, db = 0.0;
+      bool undamped = false;
+      for (int k = 0; k < 3; ++k) {
+        if (std::abs(r.peak_frequency_shift[k]) > std::abs(df)) df = r.peak_frequency_shift[k];
+        if (r.peak_undamped[k]) undamped = true;
+        else if (std::abs(r.peak_height_shift_dB[k]) > std::abs(db)) db = r.peak_height_shift_dB[k];
+      }
+      char dbs[32];
+      if (undamped) std::snprintf(dbs, sizeof dbs, "undamped");
+      else std::snprintf(dbs, sizeof dbs, "%.3g", db);
+      std::printf("%-9s %-30s %-52s %10.2e  %12.5g %12.5gj %12.5g %12.5gj %10.2e %10.2e %10.2e %9.2e %9.2e %9.2e %9.2e %10.3g %9.2e %9s%s\n", rate,
                   r.assumption.c_str(), r.setting.c_str(), r.largest_pole_shift, r.most_shifted_pole.real(), r.most_shifted_pole.imag(),
                   r.most_shifted_to.real(), r.most_shifted_to.imag(), r.response_difference[0], r.response_difference[1],
                   r.response_difference[2], r.dominant_zeta_shift, r.dominant_wn_shift, r.structural_zeta_shift, r.structural_wn_shift,
-                  r.max_real_part, r.stable ? "" : " UNSTABLE");
+                  r.max_real_part, df, dbs, r.stable ? "" : " UNSTABLE");
     }
     std::printf("rate: the operating point (%s); pole shift: |p_machine - p| / max(|p|, 1), largest over the analytic poles;\n"
-                "tach, encoder, autocoll.: max |H_machine - H_analytic| over 0.1..300 rad/s relative to max |H_analytic|;\n"
+                "tach, encoder, autocoll.: max |H_machine - H_analytic| over 0.1..300 rad/s relative to the larger peak;\n"
                 "dzeta, dwn: damping-ratio shift (absolute) and natural-frequency shift (relative) of the dominant pole and the\n"
-                "largest over the structural poles; max Re: the machine's largest eigenvalue real part, 1/s\n",
+                "largest over the structural poles; max Re: the machine's largest eigenvalue real part, 1/s;\n"
+                "peak df, peak dB: the largest resonance's frequency shift (relative) and height shift (dB), largest over the\n"
+                "outputs (undamped: a peak with no finite height, an undamped or unstable mode)\n",
                 key.empty() ? "the scenario as given" : key.c_str());
   }
   for (const auto& r : results)

@@ -1,6 +1,7 @@
 #include "studies/assumption_study.hpp"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "analysis/poles_zeros.hpp"
@@ -97,7 +98,16 @@ std::vector<AssumptionResult> assumption_study(const Scenario& scenario, const s
           r.most_shifted_pole = analytic[i];
           r.most_shifted_to = id.matched_machine[i];
         }
-      r.response_difference = compare_frequency_response(lin, reference, omega).worst_relative_difference;
+      const FrequencyResponseComparison fr = compare_frequency_response(lin, reference, omega);
+      r.response_difference = fr.worst_relative_difference;
+      for (int k = 0; k < 3; ++k) {
+        const auto &m = fr.machine_peak[k], &a = fr.analytic_peak[k];
+        r.peak_frequency_shift[k] = a.frequency_rad_s > 0.0 ? m.frequency_rad_s / a.frequency_rad_s - 1.0 : 0.0;
+        r.peak_undamped[k] = m.undamped || a.undamped;
+        r.peak_height_shift_dB[k] = r.peak_undamped[k] || !(m.height > 0.0 && a.height > 0.0)
+                                        ? std::numeric_limits<double>::quiet_NaN()
+                                        : 20.0 * std::log10(m.height / a.height);
+      }
       // damping ratio and natural frequency shifts: the dominant pole and the structural ones
       auto zeta = [](std::complex<double> p) { return std::abs(p) > 0.0 ? -p.real() / std::abs(p) : 0.0; };
       std::size_t dom = analytic.size();

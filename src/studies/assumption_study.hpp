@@ -24,9 +24,17 @@ struct AssumptionResult {
   double largest_pole_shift = 0.0;
   std::complex<double> most_shifted_pole{0.0, 0.0};  ///< the analytic pole it belongs to
   std::complex<double> most_shifted_to{0.0, 0.0};    ///< where the machine has it
-  /// frequency responses from the rate command: max |machine - analytic| over the
-  /// grid relative to the analytic peak, by linear::Output
+  /// frequency responses from the command: max |machine - analytic| over the grid
+  /// relative to the larger of the two peaks, by linear::Output (bounded by 2; an
+  /// undamped resonance's own frequency, where a response is infinite, left out)
   std::array<double, 3> response_difference{};
+  /// The largest resonance of each response, by output, reported apart so that an
+  /// undamped mode (no finite peak height) still has a defined row: the peak
+  /// frequency's shift (machine / analytic - 1), the peak height's shift in dB
+  /// (machine - analytic; NaN, JSON null, when either peak is undamped), and whether
+  /// either is undamped (FrequencyResponseComparison::Peak).
+  std::array<double, 3> peak_frequency_shift{}, peak_height_shift_dB{};
+  std::array<bool, 3> peak_undamped{};
   /// The operating point: the ladder key and its value (empty key: the scenario as given).
   std::string operating_key;
   double operating_value = 0.0;

@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "analysis/frequency_response.hpp"
@@ -130,16 +131,59 @@ FrequencyResponseComparison compare_frequency_response(const MachineLinearizatio
   return compare_frequency_response(lin, analytic_reference(p, false), omega);
 }
 
+namespace {
+
+constexpr double kUndampedZeta = 1e-9;
+
+double damping_ratio(std::complex<double> p) { return std::abs(p) > 0.0 ? -p.real() / std::abs(p) : 1.0; }
+
+/// The largest resonance of output k over the grid w (responses y[i * 3 + k]),
+/// refined by golden-section search in log omega between the neighbouring points.
+FrequencyResponseComparison::Peak find_peak(const analysis::FrequencyResponse& fr, const std::vector<std::complex<double>>& poles,
+                                            const std::vector<double>& w, const std::vector<std::complex<double>>& y, int k) {
+  FrequencyResponseComparison::Peak peak;
+  std::size_t best = w.size();
+  for (std::size_t i = 0; i < w.size(); ++i)
+    if (std::isfinite(std::abs(y[i * 3 + k])) && (best == w.size() || std::abs(y[i * 3 + k]) > std::abs(y[best * 3 + k]))) best = i;
+  if (best == w.size()) return peak;
+  double a = std::log(w[best > 0 ? best - 1 : best]), b = std::log(w[best + 1 < w.size() ? best + 1 : best]);
+  auto height = [&](double lw) { return std::abs(fr.at(std::exp(lw), k)); };
+  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+  double c = b - g * (b - a), d = a + g * (b - a), hc = height(c), hd = height(d);
+  for (int it = 0; it < 60 && b - a > 1e-12; ++it) {
+    if (hc > hd) { b = d; d = c; hd = hc; c = b - g * (b - a); hc = height(c); }
+    else { a = c; c = d; hc = hd; d = a + g * (b - a); hd = height(d); }
+  }
+  peak.frequency_rad_s = std::exp(0.5 * (a + b));
+  peak.height = std::max({height(0.5 * (a + b)), std::abs(y[best * 3 + k])});
+  if (!std::isfinite(peak.height)) peak.height = std::abs(y[best * 3 + k]);
+  // the pole nearest the peak: undamped, the peak has no finite height
+  const std::complex<double> s(0.0, peak.frequency_rad_s);
+  const std::complex<double>* nearest = nullptr;
+  for (const auto& p : poles)
+    if (p.imag() > 0.0 && (!nearest || std::abs(p - s) < std::abs(*nearest - s))) nearest = &p;
+  if (nearest && damping_ratio(*nearest) < kUndampedZeta && std::abs(nearest->imag() - peak.frequency_rad_s) < 0.05 * nearest->imag()) {
+    peak.undamped = true;
+    peak.frequency_rad_s = nearest->imag();
+    peak.height = std::numeric_limits<double>::infinity();
+  }
+  return peak;
+}
+
+}  // namespace
+
 FrequencyResponseComparison compare_frequency_response(const MachineLinearization& lin, const linear::StateSpace& ss,
                                                        const std::vector<double>& omega) {
   FrequencyResponseComparison c;
   // The grid, plus the analytic resonances inside it: a lightly damped peak falls
-  // between grid points, and the peaks are where the differences are.
+  // between grid points, and the peaks are where the differences are. An undamped
+  // resonance is left out: its response is infinite.
   c.omega = omega;
+  const auto analytic_poles = analysis::poles(ss.F);
   if (!omega.empty()) {
     const auto [lo, hi] = std::minmax_element(omega.begin(), omega.end());
-    for (const auto& p : analysis::poles(ss.F))
-      if (p.imag() > 0.0 && p.imag() >= *lo && p.imag() <= *hi) c.omega.push_back(p.imag());
+    for (const auto& p : analytic_poles)
+      if (p.imag() > 0.0 && p.imag() >= *lo && p.imag() <= *hi && damping_ratio(p) >= kUndampedZeta) c.omega.push_back(p.imag());
     std::sort(c.omega.begin(), c.omega.end());
   }
   const analysis::FrequencyResponse machine(lin.A, lin.B, lin.C);
@@ -150,15 +194,20 @@ FrequencyResponseComparison compare_frequency_response(const MachineLinearizatio
   std::vector<std::complex<double>> ym(w.size() * 3), ya(w.size() * 3);
   machine.evaluate_many(w.data(), w.size(), ym.data());
   analytic.evaluate_many(w.data(), w.size(), ya.data());
+  const std::vector<std::complex<double>> machine_poles(lin.eigenvalues.begin(), lin.eigenvalues.end());
   for (int k = 0; k < 3; ++k) {
     double peak = 0.0, worst = 0.0;
     for (std::size_t i = 0; i < w.size(); ++i) {
       c.machine[k].push_back(ym[i * 3 + k]);
       c.analytic[k].push_back(ya[i * 3 + k]);
-      peak = std::max(peak, std::abs(ya[i * 3 + k]));
+      const double m = std::abs(ym[i * 3 + k]), a = std::abs(ya[i * 3 + k]);
+      if (!std::isfinite(m) || !std::isfinite(a)) continue;
+      peak = std::max({peak, a, m});
       worst = std::max(worst, std::abs(ym[i * 3 + k] - ya[i * 3 + k]));
     }
     c.worst_relative_difference[k] = peak > 0.0 ? worst / peak : worst;
+    c.machine_peak[k] = find_peak(machine, machine_poles, w, ym, k);
+    c.analytic_peak[k] = find_peak(analytic, analytic_poles, w, ya, k);
   }
   return c;
 }

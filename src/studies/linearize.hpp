@@ -48,8 +48,21 @@ MachineLinearization linearize_machine(const multibody::AxisMachine& machine, do
 struct FrequencyResponseComparison {
   std::vector<double> omega;  ///< rad/s: the grid asked for and the analytic resonances inside it, sorted
   std::array<std::vector<std::complex<double>>, 3> machine, analytic;  ///< by linear::Output
-  /// max over omega of |machine - analytic| / max over omega of |analytic|, by output
+  /// max over omega of |machine - analytic| / max over omega of max(|machine|, |analytic|),
+  /// by output: bounded by 2 and defined when either model has an undamped mode (the
+  /// points at an undamped pole itself, where a response is infinite, are left out).
   std::array<double, 3> worst_relative_difference{};
+  /// The largest resonance of each response, by output: the grid's largest |H| refined
+  /// by golden-section search between its neighbours. An undamped mode (damping ratio
+  /// below 1e-9 at the pole nearest the peak) has no finite height: `undamped` is set,
+  /// the frequency is the pole's |Im p| and the height is infinite, so a study reports
+  /// peak frequency and peak height separately instead of a grid-dependent number.
+  struct Peak {
+    double frequency_rad_s = 0.0;
+    double height = 0.0;  ///< |H| at the peak (+inf when undamped)
+    bool undamped = false;
+  };
+  std::array<Peak, 3> machine_peak{}, analytic_peak{};
 };
 /// The analytic model a linearization is set against, input scaled like the
 /// machine's: for a rate input, the closed rate loop of Hill (1987) with G B(0)

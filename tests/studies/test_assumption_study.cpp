@@ -10,6 +10,10 @@
 
 #include "analysis/frequency_response.hpp"
 #include "studies/assumption_study.hpp"
+#include "studies/linearize.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <tuple>
 
 using namespace antservo;
 
@@ -110,4 +114,50 @@ TEST(AssumptionStudy, AtALadderOfRatesTheOrificeDepartsAndTheValveLagDestabilize
     EXPECT_NEAR(at(v, "machine.valve_bandwidth_hz").max_real_part, 0.0127, 0.1 * 0.0127) << v;
     EXPECT_TRUE(at(v, "machine.contact_damping_ratio").stable) << v;
   }
+}
+
+TEST(AssumptionStudy, TheResponseMetricIsDefinedAtAnUndampedResonance) {
+  // A machine with an undamped mode (x'' + w0^2 x = w0^2 u, w0 = 10 rad/s) against a
+  // damped reference (zeta = 0.01 at 10.5 rad/s), on two grids. The undamped peak has
+  // no height: it is reported by its frequency (the pole's, 10 rad/s) and flagged;
+  // the damped one by the closed form, peak at w sqrt(1 - 2 zeta^2) of height
+  // 1 / (2 zeta sqrt(1 - zeta^2)). The response difference stays bounded (by 2).
+  auto oscillator = [](double w, double zeta) {
+    Eigen::MatrixXd A(2, 2);
+    A << 0.0, 1.0, -w * w, -2.0 * zeta * w;
+    Eigen::VectorXd B(2);
+    B << 0.0, w * w;
+    return std::make_pair(A, B);
+  };
+  simulation::MachineLinearization lin;
+  std::tie(lin.A, lin.B) = oscillator(10.0, 0.0);
+  lin.C = Eigen::MatrixXd(3, 2);
+  lin.C << 1.0, 0.0, 1.0, 0.0, 0.0, 1.0;
+  const Eigen::EigenSolver<Eigen::MatrixXd> es(lin.A);
+  for (int i = 0; i < 2; ++i) lin.eigenvalues.push_back(es.eigenvalues()[i]);
+  linear::StateSpace ref;
+  ref.loop = linear::Loop::Closed;
+  std::tie(ref.F, ref.G) = oscillator(10.5, 0.01);
+  ref.H[0] = ref.H[1] = Eigen::RowVector2d(1.0, 0.0);
+  ref.H[2] = Eigen::RowVector2d(0.0, 1.0);
+  // Measured: the difference 1.0199 (200 points) and 1.0167 (2000): the undamped
+  // response dominates near 10 rad/s, on either grid; the damped peak to 1e-10.
+  std::vector<double> diff;
+  for (int n : {200, 2000}) {
+    const auto c = simulation::compare_frequency_response(lin, ref, analysis::log_space(0.1, 300.0, n));
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_TRUE(c.machine_peak[k].undamped) << n << " " << k;
+      EXPECT_NEAR(c.machine_peak[k].frequency_rad_s, 10.0, 1e-12);
+      EXPECT_FALSE(c.analytic_peak[k].undamped);
+      EXPECT_TRUE(std::isfinite(c.worst_relative_difference[k]));
+      EXPECT_GT(c.worst_relative_difference[k], 0.5) << n << " " << k;
+      EXPECT_LE(c.worst_relative_difference[k], 2.0) << n << " " << k;
+    }
+    // position output: the peak of |1/(1 - r^2 + 2 j zeta r)|
+    const double z = 0.01;
+    EXPECT_NEAR(c.analytic_peak[0].frequency_rad_s, 10.5 * std::sqrt(1.0 - 2.0 * z * z), 1e-8);
+    EXPECT_NEAR(c.analytic_peak[0].height, 1.0 / (2.0 * z * std::sqrt(1.0 - z * z)), 1e-8);
+    diff.push_back(c.worst_relative_difference[0]);
+  }
+  EXPECT_NEAR(diff[0], diff[1], 0.01);  // measured 0.0032 apart
 }
