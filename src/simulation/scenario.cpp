@@ -719,4 +719,35 @@ multibody::MachineParameters machine_parameters(const Scenario& sc) {
   }
 }
 
+std::string scenario_key_unit(const std::string& key) {
+  auto ends = [&](const char* suffix) {
+    const std::string x(suffix);
+    return key.size() >= x.size() && key.compare(key.size() - x.size(), x.size(), x) == 0;
+  };
+  static const std::pair<const char*, const char*> exact[] = {
+      {"damping", "1"}, {"modes", "count"}, {"duration", "s"}, {"output_interval", "s"}, {"tolerance", "1"},
+      {"drive.bulk_modulus", "psi"}, {"drive.displacement", "m^3/rad"}, {"drive.max_rate", "deg/s"},
+      {"drive.rated_current", "A"}, {"drive.operating_rate", "deg/s"}, {"drive.polytropic_index", "1"},
+      {"machine.countertorque_displacement", "m^3/rad"}, {"machine.countertorque_regulator_time_constant", "s"},
+      {"machine.countertorque_regulator_max_flow", "m^3/s"}, {"machine.position_loop.kp", "1/s"},
+      {"machine.position_loop.ki", "1/s^2"}, {"machine.position_loop.tracking_gain", "1/s"},
+      {"machine.position_loop.rate_limit", "deg/s"}, {"machine.position_loop.accel_limit", "deg/s^2"},
+      {"machine.position_loop.accel_tracking_rate", "1/s"}, {"machine.position_loop.slew_threshold", "deg"},
+      {"machine.position_loop.track_threshold", "deg"}, {"command.distance", "deg"}, {"command.max_rate", "deg/s"},
+      {"command.max_accel", "deg/s^2"}, {"wind.rate", "N-m/s at the axis"}, {"wind.mean_speed", "m/s"},
+      {"wind.length_scale", "m"}, {"wind.turbulence_intensity", "1"}, {"pointing.settle_time_s", "s"}};
+  for (const auto& [k, u] : exact)
+    if (key == k) return u;
+  if (ends("_pressure")) return "psi";
+  if (ends("_hz")) return "Hz";
+  if (ends("_motor_rad")) return "rad at the motor";
+  if (ends("_Nm")) return "N-m";
+  if (ends("_ratio") || ends("_fraction") || ends("_share")) return "1";
+  if (ends(".time")) return "s";
+  if (ends(".frequency")) return "Hz";
+  if (key.rfind("wind.", 0) == 0 && (ends(".value") || ends(".mean") || ends(".amplitude") || ends(".initial") || ends(".max")))
+    return "N-m at the axis";
+  return "";
+}
+
 }  // namespace antservo::simulation

@@ -94,4 +94,10 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
 /// cannot be calibrated is an InputError naming the scenario file and key 'drive'.
 multibody::MachineParameters machine_parameters(const Scenario& scenario);
 
+/// The unit a scenario key's value is written in (the scenario files' axis units:
+/// deg, deg/s, N-m at the axis, psi, s), for labels: e.g. "psi" for
+/// machine.countertorque_pressure, "1" for a ratio; "" when the key has no fixed unit
+/// (command.value: deg/s for a rate command, deg for a position command).
+std::string scenario_key_unit(const std::string& key);
+
 }  // namespace antservo::simulation

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstring>
 #include <cstdlib>
 #include <cmath>
 #include <filesystem>
@@ -71,6 +72,15 @@ std::string grid_number(double v) {
   for (int p = 1; p <= 12; ++p) {
     std::snprintf(buf, sizeof buf, "%.*g", p, r);
     if (std::strtod(buf, nullptr) == r) break;
+  }
+  // the fixed form when it is no longer (200, not 2e+02)
+  if (std::abs(r) < 1e15 && std::abs(r) >= 1e-5) {
+    char fixed[48];
+    for (int d = 0; d <= 12; ++d) {
+      std::snprintf(fixed, sizeof fixed, "%.*f", d, r);
+      if (std::strtod(fixed, nullptr) == r) break;
+    }
+    if (std::strlen(fixed) <= std::strlen(buf)) return fixed;
   }
   return buf;
 }

@@ -11,6 +11,7 @@
 
 #include "io/output_file.hpp"
 #include "report/json_writer.hpp"
+#include "simulation/scenario.hpp"
 
 namespace antservo::studies {
 
@@ -103,11 +104,17 @@ std::vector<Group> groups_by(const StudyTable& t, const std::string& x_key) {
   return out;
 }
 
+/// A varied key with its unit (the scenario files' units), for an axis label.
+std::string key_label(const std::string& key) {
+  const std::string u = simulation::scenario_key_unit(key);
+  return u.empty() || u == "1" ? key : key + ", " + u;
+}
+
 report::Chart metric_chart(const StudyTable& t, const std::string& x_key, const std::string& metric, const std::string& title,
                            bool x_log = false) {
   report::Chart c;
   c.title = title;
-  c.x_label = x_key;
+  c.x_label = key_label(x_key);
   c.y_label = metric;
   c.x_log = x_log;
   int n = 0;
@@ -271,9 +278,13 @@ std::vector<report::Chart> study_charts(const StudyTable& t) {
             ch("power.peak_supply_kW", "peak supply power, kW")};
   }
   const std::string x = t.keys[0];
-  return {metric_chart(t, x, "peak_encoder_error_mdeg", "peak encoder error, mdeg"),
-          metric_chart(t, x, "peak_autocollimator_error_mdeg", "peak autocollimator error, mdeg"),
-          metric_chart(t, x, "backlash_openings", "backlash openings"), metric_chart(t, x, "power.heat_kW", "heat into the oil, kW")};
+  std::vector<report::Chart> charts = {
+      metric_chart(t, x, "peak_encoder_error_mdeg", "peak encoder error, mdeg"),
+      metric_chart(t, x, "peak_autocollimator_error_mdeg", "peak autocollimator error, mdeg"),
+      metric_chart(t, x, "backlash_openings", "backlash openings"),
+      metric_chart(t, x, "first_backlash_opening_s", "first backlash opening, s (none: no point)"),
+      metric_chart(t, x, "power.heat_kW", "heat into the oil, kW")};
+  return charts;
 }
 
 void write_study_outputs(const std::string& dir) {

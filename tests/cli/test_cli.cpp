@@ -2,11 +2,14 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <sstream>
 #include <string>
+#include <vector>
 #include <sys/wait.h>
 
 #include "analysis/frequency_response.hpp"
@@ -340,16 +343,28 @@ TEST(Cli, SweepOfTheCountertorquePressureOpensTheBacklashWhenThePreloadSays) {
   // the opening by up to its breakaway torque over the ramp rate, 0.2 s)
   const CliRun r = run("sweep " + scen + " --set machine.friction=false --vary machine.countertorque_pressure=200:500:4 --out " + out);
   ASSERT_EQ(r.code, 0) << r.out;
-  std::ifstream in(out + "/sweep.csv");
+  // a one-key study: results.csv by column name, and the study file it ran
+  std::ifstream in(out + "/results.csv");
   std::string header, line;
   std::getline(in, header);
-  EXPECT_EQ(header.rfind("machine.countertorque_pressure,completed,first_backlash_opening_s,", 0), 0u) << header;
+  EXPECT_EQ(header.rfind("case,machine.countertorque_pressure,completed,reason,", 0), 0u) << header;
+  std::vector<std::string> names;
+  {
+    std::stringstream h(header);
+    for (std::string c; std::getline(h, c, ',');) names.push_back(c);
+  }
+  const auto col = [&](const char* n) { return std::find(names.begin(), names.end(), n) - names.begin(); };
+  const auto first_col = col("first_backlash_opening_s");
+  ASSERT_LT(first_col, static_cast<long>(names.size()));
   int rows = 0;
   const double V_ct = 7.5e-6;  // a drive motor's V/4
   while (std::getline(in, line)) {
-    double p = 0, completed = 0, first = 0;
-    ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf,%lf", &p, &completed, &first), 3) << line;
-    EXPECT_EQ(completed, 1.0);
+    std::vector<std::string> cells;
+    std::stringstream l(line);
+    for (std::string c; std::getline(l, c, ',');) cells.push_back(c);
+    ASSERT_GT(cells.size(), static_cast<std::size_t>(first_col)) << line;
+    const double p = std::stod(cells[1]), first = std::stod(cells[first_col]);
+    EXPECT_EQ(cells[2], "1");
     EXPECT_NEAR(p, 200.0 + 100.0 * rows, 1e-9);
     // The hand formula leaves out the regulator's droop at rest, about C_L tau / (2 C_c)
     // of P_ct whatever P_ct: measured 0.42 % to 0.48 % early.
@@ -357,7 +372,31 @@ TEST(Cli, SweepOfTheCountertorquePressureOpensTheBacklashWhenThePreloadSays) {
     ++rows;
   }
   EXPECT_EQ(rows, 4);
-  EXPECT_TRUE(std::ifstream(out + "/sweep.svg").good());
+  EXPECT_TRUE(std::ifstream(out + "/study.svg").good());
+  // the same table from the study file the sweep wrote (wall-clock columns aside)
+  const CliRun again = run("study " + out + "/sweep-study.yaml --jobs 1 --out " + out + "/again");
+  ASSERT_EQ(again.code, 0) << again.out;
+  auto strip_wall = [](const std::string& path) {
+    std::ifstream f(path);
+    std::string all, l;
+    std::vector<std::size_t> wall;
+    bool head = true;
+    while (std::getline(f, l)) {
+      std::vector<std::string> cells;
+      std::stringstream ls(l);
+      for (std::string c; std::getline(ls, c, ',');) cells.push_back(c);
+      if (head) {
+        for (std::size_t i = 0; i < cells.size(); ++i)
+          if (cells[i].find("wall") != std::string::npos) wall.push_back(i);
+        head = false;
+      }
+      for (std::size_t i = 0; i < cells.size(); ++i)
+        if (std::find(wall.begin(), wall.end(), i) == wall.end()) all += cells[i] + ",";
+      all += "\n";
+    }
+    return all;
+  };
+  EXPECT_EQ(strip_wall(out + "/results.csv"), strip_wall(out + "/again/results.csv"));
   EXPECT_EQ(run("sweep " + scen).code, 2);                                            // --vary required
   EXPECT_EQ(run("sweep " + scen + " --vary machine.countertorque_pressure=1:2").code, 2);  // no count
   EXPECT_EQ(run("sweep " + scen + " --vary machine.countertorque_pressure=0:2:3 --log").code, 2);

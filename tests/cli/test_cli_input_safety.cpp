@@ -172,9 +172,14 @@ TEST(CliSafety, CountsAreRangeCheckedNeverWrapped) {
   r = run("sweep " + sc + " --vary damping=0:0.1:99999999999");
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_TRUE(contains(r.out, "--vary COUNT expects an integer from 2 to 1000")) << r.out;
-  r = run("sweep " + sc + " --vary damping=0:0.1:2 --vary duration=1:2:2");
-  EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_TRUE(contains(r.out, "--vary given 2 times")) << r.out;
+  // a second --vary is a second grid key (the product), not silently ignored
+  r = run("sweep " + sc + " --vary damping=0:0.1:2 --vary duration=0.02:0.04:2 --out " + tmp_dir() + "/sweep-2keys");
+  EXPECT_EQ(r.code, 0) << r.out;
+  {
+    const std::string t = read(tmp_dir() + "/sweep-2keys/results.csv");
+    EXPECT_EQ(t.rfind("case,damping,duration,completed,", 0), 0u) << t;
+    EXPECT_TRUE(contains(t, "\n3,0.1,0.04,1,")) << t;  // the fourth case: both keys at their last value
+  }
   r = run("simulate " + sc + " --set modes=4294967297");
   EXPECT_EQ(r.code, 3) << r.out;
   EXPECT_TRUE(contains(r.out, "key 'modes'")) << r.out;
@@ -228,13 +233,15 @@ TEST(CliSafety, ModelValuesOutOfRangeAreClearInputErrors) {
 }
 
 TEST(CliSafety, SweepPlotWithAnEmptyColumnIsWritten) {
-  // No run opens the backlash, so the first-opening column is all NaN: the plot is
-  // still written (that panel's legend says "no data") and the sweep exits 0.
+  // No run opens the backlash, so the first-opening column is empty: the chart is
+  // still written (that panel says "no data") and the sweep exits 0.
   const std::string sc = write_file("sweep-nan.yaml", kScenario);
   const std::string out = tmp_dir() + "/sweep-nan";
   const CliRun r = run("sweep " + sc + " --vary damping=0:0.003:2 --out " + out);
   EXPECT_EQ(r.code, 0) << r.out;
-  EXPECT_TRUE(contains(read(out + "/sweep.svg"), "first backlash opening (no data)")) << r.out;
+  const std::string svg = read(out + "/study.svg");
+  EXPECT_TRUE(contains(svg, "first backlash opening, s")) << r.out;
+  EXPECT_TRUE(contains(svg, "no data")) << r.out;
 }
 
 TEST(CliDrive, DescribeAndTheSummarysDriveBlockGiveEveryNumberWithItsSource) {
