@@ -18,6 +18,7 @@ add_library(antservo_linear STATIC
   analysis/linear_analysis.cpp
   analysis/frequency_response.cpp
   analysis/root_matching.cpp
+  analysis/loop_margins.cpp
   analysis/table6_validation.cpp
   report/json_writer.cpp
   report/linear_report.cpp
@@ -97,6 +98,7 @@ add_executable(antservo
   cli/main.cpp
   cli/command_linear.cpp
   cli/command_freqresp.cpp
+  cli/command_loop.cpp
   cli/command_diagram.cpp
   cli/command_validate.cpp
   cli/command_simulate.cpp

@@ -6,6 +6,7 @@ add_executable(antservo_tests
   linear/test_rate_loop_model.cpp
   analysis/test_poles_zeros.cpp
   analysis/test_frequency_response.cpp
+  analysis/test_loop_margins.cpp
   report/test_json_writer.cpp
   cli/test_cli.cpp
   cli/test_cli_input_safety.cpp

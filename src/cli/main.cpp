@@ -18,6 +18,8 @@ const char* const kHelp =
     "commands:\n"
     "  linear     state matrices, poles, zeros and transfer functions of one axis\n"
     "  freqresp   frequency response (CSV/JSON) and Bode plot\n"
+    "  loop       loop transfer L(s) at a break point: gain, phase and delay margins, every\n"
+    "             crossover, Nyquist and Nichols plots\n"
     "  diagram    Graphviz DOT block diagram built from the state matrices\n"
     "  validate   reproduce Table 6a-6c of the report\n"
     "  simulate   nonlinear simulation of a scenario (config/scenarios/*.yaml)\n"
@@ -51,6 +53,7 @@ int main(int argc, char** argv) {
     int rc = kExitUsage;
     if (cmd == "linear") rc = run_linear(argc, argv);
     else if (cmd == "freqresp") rc = run_freqresp(argc, argv);
+    else if (cmd == "loop") rc = run_loop(argc, argv);
     else if (cmd == "diagram") rc = run_diagram(argc, argv);
     else if (cmd == "validate") rc = run_validate(argc, argv);
     else if (cmd == "simulate") rc = run_simulate(argc, argv);

@@ -1,5 +1,6 @@
 #include "report/octave_export.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <string>
 
@@ -28,6 +29,38 @@ void write_octave_matrix(std::ostream& os, const std::string& name, const Eigen:
   os << "];\n";
 }
 
+const char* const kOctaveSsGuard = "any(exist('ss') == [2 5 8]) || ~isempty(which('ss'))";
+
+namespace {
+std::string quoted(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("''") : std::string(1, c);
+  return q + "'";
+}
+}  // namespace
+
+void write_octave_names(std::ostream& os, const std::string& name, const std::vector<std::string>& names) {
+  os << name << " = {";
+  for (std::size_t i = 0; i < names.size(); ++i) os << (i ? ", " : "") << quoted(names[i]);
+  os << "};\n";
+}
+
+void write_octave_ss(std::ostream& os, const std::string& var, const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                     const Eigen::MatrixXd& C, const Eigen::MatrixXd& D, const std::vector<std::string>& state_names,
+                     const std::vector<std::string>& input_names, const std::vector<std::string>& output_names) {
+  matrix(os, var + ".A", A);
+  matrix(os, var + ".B", B);
+  matrix(os, var + ".C", C);
+  matrix(os, var + ".D", D);
+  write_octave_names(os, var + ".StateName", state_names);
+  write_octave_names(os, var + ".InputName", input_names);
+  write_octave_names(os, var + ".OutputName", output_names);
+  os << "if " << kOctaveSsGuard << "\n"
+     << "  " << var << ".sys = ss(" << var << ".A, " << var << ".B, " << var << ".C, " << var << ".D, 'StateName', " << var
+     << ".StateName, 'InputName', " << var << ".InputName, 'OutputName', " << var << ".OutputName);\n"
+     << "end\n";
+}
+
 void write_linear_octave(std::ostream& os, const analysis::LinearAnalysis& a) {
   const auto& ax = a.axis;
   os << "% antservo linear model of " << a.model.name << " (" << model::to_string(a.model.axis) << "), " << ax.modes
@@ -42,7 +75,18 @@ void write_linear_octave(std::ostream& os, const analysis::LinearAnalysis& a) {
     const auto& ss = loop.system;
     const std::string p = std::string(linear::to_string(ss.loop)) + "_loop";
     os << "\n% " << p << ": input " << ss.input_name << "\n";
+    if (ss.loop == linear::Loop::Closed) {
+      // the one input scaling of docs/linear-model.md ("Input scaling")
+      const double B0 = ax.rate_loop.feedback_zero / ax.rate_loop.feedback_pole;
+      os << "% Input scaling: r is the rate loop's command in tachometer units (motor rad/s), entering\n"
+         << "% before the forward network, as in the report. Its DC gain to the tachometer is 1/B(0) =\n"
+         << "% P1/Z1 = " << num(1.0 / B0) << " (" << num(-20.0 * std::log10(B0)) << " dB), as antservo freqresp --loop closed shows.\n"
+         << "% A commanded axis rate (motor rad/s) enters as r = B(0) times it, DC gain 1 (0 dB): the input of\n"
+         << "% antservo linearize and of the position loop. " << p << ".input_scale_B0 is B(0).\n";
+    }
     os << p << " = struct();\n";
+    if (ss.loop == linear::Loop::Closed)
+      os << p << ".input_scale_B0 = " << num(ax.rate_loop.feedback_zero / ax.rate_loop.feedback_pole) << ";\n";
     matrix(os, p + ".F", ss.F);
     matrix(os, p + ".G", ss.G);
     Eigen::MatrixXd H(3, ss.states());
@@ -56,10 +100,21 @@ void write_linear_octave(std::ostream& os, const analysis::LinearAnalysis& a) {
       roots(os, p + ".zeros." + linear::to_string(o), z);
       os << p << ".gain." << linear::to_string(o) << " = " << num(tf.gain) << ";\n";
     }
-    os << "if exist('ss') == 2 || exist('ss') == 5\n"
-       << "  " << p << ".sys = ss(" << p << ".F, " << p << ".G, " << p << ".H, zeros(3, 1));\n"
-       << "  " << p << ".zpk_tachometer = zpk(" << p << ".zeros.tachometer, " << p << ".poles, " << p << ".gain.tachometer);\n"
-       << "end\n";
+    // the same model as an ss object with names, and a zpk per output
+    std::vector<std::string> states = ss.state_names;
+    if (states.size() != static_cast<std::size_t>(ss.states())) states.assign(ss.states(), "");
+    write_octave_names(os, p + ".StateName", states);
+    write_octave_names(os, p + ".InputName", {ss.input_name});
+    write_octave_names(os, p + ".OutputName", {"tachometer", "encoder", "autocollimator"});
+    os << "if " << kOctaveSsGuard << "\n"
+       << "  " << p << ".sys = ss(" << p << ".F, " << p << ".G, " << p << ".H, zeros(3, 1), 'StateName', " << p << ".StateName, 'InputName', "
+       << p << ".InputName, 'OutputName', " << p << ".OutputName);\n";
+    for (linear::Output o : linear::kAllOutputs) {
+      const std::string on = linear::to_string(o);
+      os << "  " << p << ".zpk_" << on << " = zpk(" << p << ".zeros." << on << ", " << p << ".poles, " << p << ".gain." << on
+         << ", 'InputName', " << p << ".InputName, 'OutputName', {'" << on << "'});\n";
+    }
+    os << "end\n";
   }
 }
 

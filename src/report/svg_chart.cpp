@@ -96,7 +96,17 @@ void chart_body(std::ostringstream& o, const Chart& c, double ox, double oy) {
     ys.insert(ys.end(), s.y.begin(), s.y.end());
   }
   for (const auto& m : c.marks) (m.vertical ? xm : ym).push_back(m.value);
-  const Axis ax = axis_of(xs, c.x_log, xm), ay = axis_of(ys, c.y_log, ym);
+  for (const auto& p : c.points) {
+    xm.push_back(p.x);
+    ym.push_back(p.y);
+  }
+  Axis ax = axis_of(xs, c.x_log, xm), ay = axis_of(ys, c.y_log, ym);
+  if (std::isfinite(c.x_lo) && std::isfinite(c.x_hi) && c.x_hi > c.x_lo) ax.lo = c.x_lo, ax.hi = c.x_hi;
+  if (std::isfinite(c.y_lo) && std::isfinite(c.y_hi) && c.y_hi > c.y_lo) ay.lo = c.y_lo, ay.hi = c.y_hi;
+  auto inside = [&](double x, double y) {
+    const double ex = 1e-9 * (ax.hi - ax.lo), ey = 1e-9 * (ay.hi - ay.lo);
+    return x >= ax.lo - ex && x <= ax.hi + ex && y >= ay.lo - ey && y <= ay.hi + ey;
+  };
   o << "<g font-family=\"sans-serif\" font-size=\"12\">\n";
   o << "<rect x=\"" << ox << "\" y=\"" << oy << "\" width=\"" << W << "\" height=\"" << H << "\" fill=\"white\"/>\n";
   o << "<text x=\"" << ox + W / 2 << "\" y=\"" << oy + 20 << "\" text-anchor=\"middle\" font-size=\"14\">" << xml_escape(c.title) << "</text>\n";
@@ -124,7 +134,8 @@ void chart_body(std::ostringstream& o, const Chart& c, double ox, double oy) {
     bool pen = false;
     std::ostringstream marks;
     for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
-      const bool ok = std::isfinite(s.x[i]) && std::isfinite(s.y[i]) && (!c.x_log || s.x[i] > 0) && (!c.y_log || s.y[i] > 0);
+      const bool ok = std::isfinite(s.x[i]) && std::isfinite(s.y[i]) && (!c.x_log || s.x[i] > 0) && (!c.y_log || s.y[i] > 0) &&
+                      inside(s.x[i], s.y[i]);
       if (!ok) {
         pen = false;
         continue;
@@ -134,7 +145,7 @@ void chart_body(std::ostringstream& o, const Chart& c, double ox, double oy) {
       path += (pen ? " L" : " M") + num(X) + " " + num(Y);
       pen = true;
       // a marker per point: circle, square, triangle, diamond by series
-      switch (k % 4) {
+      if (c.markers) switch (k % 4) {
         case 0: marks << "<circle cx=\"" << X << "\" cy=\"" << Y << "\" r=\"3.5\" fill=\"" << col << "\"/>"; break;
         case 1: marks << "<rect x=\"" << X - 3.5 << "\" y=\"" << Y - 3.5 << "\" width=\"7\" height=\"7\" fill=\"none\" stroke=\"" << col << "\"/>"; break;
         case 2: marks << "<path d=\"M" << X << " " << Y - 4 << " L" << X + 4 << " " << Y + 3 << " L" << X - 4 << " " << Y + 3 << " Z\" fill=\"" << col << "\"/>"; break;
@@ -155,14 +166,21 @@ void chart_body(std::ostringstream& o, const Chart& c, double ox, double oy) {
     if (m.vertical) {
       const double X = ax.map(m.value, x0, x1);
       o << "<line class=\"mark\" x1=\"" << X << "\" y1=\"" << y0 << "\" x2=\"" << X << "\" y2=\"" << y1
-        << "\" stroke=\"#000\" stroke-dasharray=\"3,3\"/><text x=\"" << (X > x1 - 110 ? X - 4 : X + 4) << "\" y=\"" << y1 + 14
-        << "\" font-size=\"11\"" << (X > x1 - 110 ? " text-anchor=\"end\"" : "") << ">" << xml_escape(m.label) << "</text>\n";
+        << "\" stroke=\"#000\" stroke-dasharray=\"3,3\"/><text x=\"" << (X > x1 - 160 ? X - 4 : X + 4) << "\" y=\"" << y1 + 14
+        << "\" font-size=\"11\"" << (X > x1 - 160 ? " text-anchor=\"end\"" : "") << ">" << xml_escape(m.label) << "</text>\n";
     } else {
       const double Y = ay.map(m.value, y0, y1);
       o << "<line class=\"mark\" x1=\"" << x0 << "\" y1=\"" << Y << "\" x2=\"" << x1 << "\" y2=\"" << Y
         << "\" stroke=\"#000\" stroke-dasharray=\"3,3\"/><text x=\"" << x0 + 4 << "\" y=\"" << Y - 4 << "\" font-size=\"11\">" << xml_escape(m.label)
         << "</text>\n";
     }
+  }
+  for (const auto& p : c.points) {
+    if (!inside(p.x, p.y)) continue;
+    const double X = ax.map(p.x, x0, x1), Y = ay.map(p.y, y0, y1);
+    o << "<path class=\"point\" d=\"M" << X - 6 << " " << Y - 6 << " L" << X + 6 << " " << Y + 6 << " M" << X - 6 << " " << Y + 6 << " L"
+      << X + 6 << " " << Y - 6 << "\" stroke=\"#000\" stroke-width=\"2\"/><text x=\"" << X + 8 << "\" y=\"" << Y - 8
+      << "\" font-size=\"11\">" << xml_escape(p.label) << "</text>\n";
   }
   if (!any)
     o << "<text x=\"" << (x0 + x1) / 2 << "\" y=\"" << (y0 + y1) / 2 << "\" text-anchor=\"middle\" fill=\"#888\">no data</text>\n";

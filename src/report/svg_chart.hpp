@@ -4,6 +4,7 @@
 // covers data; each series has its own colour, dash pattern and marker, so that
 // identical traces stay distinguishable; marks (a recommended setting, a limit) are
 // vertical or horizontal lines with their label.
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -20,12 +21,23 @@ struct ChartMark {
   std::string label;
 };
 
+/// A labelled point drawn as a cross (e.g. the Nyquist plot's critical point -1).
+struct ChartPoint {
+  double x = 0.0, y = 0.0;
+  std::string label;
+};
+
 struct Chart {
   std::string title, x_label, y_label;
   bool x_log = false, y_log = false;
   std::vector<ChartSeries> series;
   std::vector<ChartMark> marks;
+  std::vector<ChartPoint> points;
   int width = 880, height = 420;
+  /// Fixed axis ranges (NaN: from the data); a point outside is a gap in its curve.
+  double x_lo = std::numeric_limits<double>::quiet_NaN(), x_hi = std::numeric_limits<double>::quiet_NaN();
+  double y_lo = std::numeric_limits<double>::quiet_NaN(), y_hi = std::numeric_limits<double>::quiet_NaN();
+  bool markers = true;  ///< a marker at every point (off for dense curves)
 };
 
 /// Text escaped for XML and HTML (&, <, >, ").

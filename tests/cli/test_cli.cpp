@@ -18,7 +18,7 @@
 #include "model/model_loader.hpp"
 
 TEST(Cli, HelpForEveryCommand) {
-  for (const char* c : {"--help", "linear --help", "freqresp --help", "diagram --help", "validate --help", "simulate --help", "linearize --help", "assumptions --help", "sweep --help", "study --help", "report --help"}) {
+  for (const char* c : {"--help", "linear --help", "freqresp --help", "loop --help", "diagram --help", "validate --help", "simulate --help", "linearize --help", "assumptions --help", "sweep --help", "study --help", "report --help"}) {
     const CliRun r = run(c);
     EXPECT_EQ(r.code, 0) << c;
     EXPECT_TRUE(contains(r.out, "usage")) << c;
@@ -403,4 +403,50 @@ TEST(Cli, SweepOfTheCountertorquePressureOpensTheBacklashWhenThePreloadSays) {
   const CliRun bad = run("sweep " + scen + " --vary machine.nonsense=1:2:2");
   EXPECT_EQ(bad.code, 3);
   EXPECT_TRUE(contains(bad.out, "nonsense")) << bad.out;
+}
+
+TEST(Cli, LoopGivesTheMarginsAndEveryCrossover) {
+  // The 70-m elevation rate loop opened at the valve (damping 0): 17 unity crossings,
+  // the phase margin nearest 0 at the gear mode (21.27 deg at 184.2 rad/s, as the
+  // analysis test measures), no phase crossover, so a null gain margin.
+  const CliRun r = run("loop dsn70m-elevation --format json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const YAML::Node j = YAML::Load(r.stdout_text);
+  EXPECT_NEAR(j["phase_margin_deg"].as<double>(), 21.27, 0.05);
+  EXPECT_NEAR(j["phase_margin_frequency_rad_s"].as<double>(), 184.226, 0.01);
+  EXPECT_TRUE(j["gain_margin_dB"].IsNull());
+  EXPECT_TRUE(j["gain_margin_frequency_rad_s"].IsNull());
+  EXPECT_GT(j["delay_margin_s"].as<double>(), 0.0);
+  EXPECT_EQ(j["crossings"]["gain"].size(), 17u);
+  EXPECT_EQ(j["crossings"]["phase"].size(), 0u);
+  EXPECT_TRUE(j["stable"].as<bool>());
+  // the position loop at the rate command: a finite gain margin (measured 17.16 dB at 9.19 rad/s)
+  const CliRun p = run("loop dsn70m-elevation --break rate-command --kp 1 --format json");
+  ASSERT_EQ(p.code, 0) << p.out;
+  const YAML::Node q = YAML::Load(p.stdout_text);
+  EXPECT_NEAR(q["gain_margin_dB"].as<double>(), 17.16, 0.05);
+  EXPECT_NEAR(q["phase_margin_frequency_rad_s"].as<double>(), 0.8965, 0.001);
+  // the other formats
+  const CliRun c = run("loop dsn70m-elevation --format csv --omega 1:100:5");
+  ASSERT_EQ(c.code, 0) << c.out;
+  EXPECT_EQ(c.stdout_text.rfind("omega_rad_s,L_magnitude_dB,L_phase_deg,L_real,L_imag\n", 0), 0u) << c.stdout_text;
+  EXPECT_EQ(std::count(c.stdout_text.begin(), c.stdout_text.end(), '\n'), 6);
+  const CliRun o = run("loop dsn70m-elevation --format octave");
+  ASSERT_EQ(o.code, 0) << o.out;
+  for (const char* k : {"loop.A = [", "loop.StateName = {'x1 bullgear rate'", "'InputName', loop.InputName", "allmargin(loop.sys)",
+                        "any(exist('ss') == [2 5 8]) || ~isempty(which('ss'))"})
+    EXPECT_TRUE(contains(o.stdout_text, k)) << k;
+  const std::string svg = tmp_dir() + "/loop.svg";
+  const CliRun g = run("loop dsn70m-elevation --plot " + svg);
+  ASSERT_EQ(g.code, 0) << g.out;
+  std::ifstream svg_in(svg);
+  const std::string text((std::istreambuf_iterator<char>(svg_in)), std::istreambuf_iterator<char>());
+  EXPECT_TRUE(contains(text, "Nyquist")) << text.substr(0, 200);
+  EXPECT_TRUE(contains(text, "Nichols"));
+  // bad input
+  EXPECT_EQ(run("loop dsn70m-elevation --break nowhere").code, 2);
+  EXPECT_EQ(run("loop dsn70m-elevation --kp 2").code, 2);  // a position gain with the valve break
+  EXPECT_EQ(run("loop dsn70m-elevation --break rate-command --kp -1").code, 2);
+  EXPECT_EQ(run("loop dsn70m-elevation --break rate-command --sensor tachometer").code, 2);
+  EXPECT_EQ(run("loop dsn70m-elevation --plot x.png").code, 2);
 }
