@@ -19,6 +19,7 @@ add_library(antservo_linear STATIC
   analysis/frequency_response.cpp
   analysis/root_matching.cpp
   analysis/loop_margins.cpp
+  analysis/time_response.cpp
   analysis/table6_validation.cpp
   report/json_writer.cpp
   report/linear_report.cpp
@@ -99,6 +100,7 @@ add_executable(antservo
   cli/command_linear.cpp
   cli/command_freqresp.cpp
   cli/command_loop.cpp
+  cli/command_step.cpp
   cli/command_diagram.cpp
   cli/command_validate.cpp
   cli/command_simulate.cpp

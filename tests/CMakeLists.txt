@@ -7,6 +7,7 @@ add_executable(antservo_tests
   analysis/test_poles_zeros.cpp
   analysis/test_frequency_response.cpp
   analysis/test_loop_margins.cpp
+  analysis/test_time_response.cpp
   report/test_json_writer.cpp
   cli/test_cli.cpp
   cli/test_cli_input_safety.cpp

@@ -259,6 +259,7 @@ int run_loop(int argc, char** argv) {
       io::OutputFile f(plot);
       f << report::svg_charts({ny, ni, bm, bp}, 2);
       f.close();
+      std::fflush(stdout);
       std::fprintf(stderr, "written: %s\n", plot.c_str());
     }
   }

@@ -20,6 +20,8 @@ const char* const kHelp =
     "  freqresp   frequency response (CSV/JSON) and Bode plot\n"
     "  loop       loop transfer L(s) at a break point: gain, phase and delay margins, every\n"
     "             crossover, Nyquist and Nichols plots\n"
+    "  step       step response of the linear model (exact discretization), stepinfo metrics\n"
+    "  lsim       the linear model's response to an input read from a CSV file\n"
     "  diagram    Graphviz DOT block diagram built from the state matrices\n"
     "  validate   reproduce Table 6a-6c of the report\n"
     "  simulate   nonlinear simulation of a scenario (config/scenarios/*.yaml)\n"
@@ -54,6 +56,8 @@ int main(int argc, char** argv) {
     if (cmd == "linear") rc = run_linear(argc, argv);
     else if (cmd == "freqresp") rc = run_freqresp(argc, argv);
     else if (cmd == "loop") rc = run_loop(argc, argv);
+    else if (cmd == "step") rc = run_step(argc, argv);
+    else if (cmd == "lsim") rc = run_lsim(argc, argv);
     else if (cmd == "diagram") rc = run_diagram(argc, argv);
     else if (cmd == "validate") rc = run_validate(argc, argv);
     else if (cmd == "simulate") rc = run_simulate(argc, argv);

@@ -18,7 +18,7 @@
 #include "model/model_loader.hpp"
 
 TEST(Cli, HelpForEveryCommand) {
-  for (const char* c : {"--help", "linear --help", "freqresp --help", "loop --help", "diagram --help", "validate --help", "simulate --help", "linearize --help", "assumptions --help", "sweep --help", "study --help", "report --help"}) {
+  for (const char* c : {"--help", "linear --help", "freqresp --help", "loop --help", "step --help", "lsim --help", "diagram --help", "validate --help", "simulate --help", "linearize --help", "assumptions --help", "sweep --help", "study --help", "report --help"}) {
     const CliRun r = run(c);
     EXPECT_EQ(r.code, 0) << c;
     EXPECT_TRUE(contains(r.out, "usage")) << c;
@@ -449,4 +449,61 @@ TEST(Cli, LoopGivesTheMarginsAndEveryCrossover) {
   EXPECT_EQ(run("loop dsn70m-elevation --break rate-command --kp -1").code, 2);
   EXPECT_EQ(run("loop dsn70m-elevation --break rate-command --sensor tachometer").code, 2);
   EXPECT_EQ(run("loop dsn70m-elevation --plot x.png").code, 2);
+}
+
+TEST(Cli, StepAndLsimOfTheLinearModel) {
+  // A commanded axis rate settles at L(0)/(1 + L(0)) of itself, the valve loop's DC
+  // loop gain L(0) = 40.19 (antservo loop): 0.97572 (measured 0.975722).
+  const CliRun r = run("step dsn70m-elevation --input axis-rate --damping 0.02 --duration 20 --format json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const YAML::Node j = YAML::Load(r.stdout_text);
+  EXPECT_NEAR(j["metrics"]["tachometer"]["final_value_rad_s"].as<double>(), 40.19 / 41.19, 2e-4);
+  EXPECT_NEAR(j["time_s"][j["time_s"].size() - 1].as<double>(), 20.0, 1e-12);
+  // by the time the record ends the step has settled onto that value (to 0.1 %)
+  const YAML::Node tach = j["tachometer_rad_s"];
+  EXPECT_NEAR(tach[tach.size() - 1].as<double>(), 40.19 / 41.19, 1e-3);
+  EXPECT_FALSE(j["metrics"]["encoder"]["settling_time_s"].IsNull());
+  // the tachometer-unit input r: 1/B(0) = P1/Z1 times as much
+  const CliRun rr = run("step dsn70m-elevation --damping 0.02 --duration 20 --format json");
+  ASSERT_EQ(rr.code, 0) << rr.out;
+  const YAML::Node k = YAML::Load(rr.stdout_text);
+  EXPECT_NEAR(k["metrics"]["tachometer"]["final_value_rad_s"].as<double>() * k["input_scale_B0"].as<double>(),
+              j["metrics"]["tachometer"]["final_value_rad_s"].as<double>(), 1e-9);
+  // lsim of a file holding the same step equals step, sample for sample
+  const std::string csv = write_file("lsim-step.csv", [] {
+    std::string s = "time_s,value\n";
+    for (int i = 0; i <= 100; ++i) s += std::to_string(0.05 * i) + ",1\n";
+    return s;
+  }());
+  const CliRun l = run("lsim dsn70m-elevation --input-file " + csv + " --format csv");
+  const CliRun st = run("step dsn70m-elevation --duration 5 --dt 0.05 --format csv");
+  ASSERT_EQ(l.code, 0) << l.out;
+  ASSERT_EQ(st.code, 0) << st.out;
+  {
+    std::stringstream a(l.stdout_text), b(st.stdout_text);
+    std::string la, lb;
+    std::getline(a, la);
+    std::getline(b, lb);
+    EXPECT_EQ(la, "time_s,input_rad_s,tachometer_rad_s,encoder_rad_s,autocollimator_rad_s");
+    int rows = 0;
+    while (std::getline(a, la) && std::getline(b, lb)) {
+      double x[5], y[5];
+      ASSERT_EQ(std::sscanf(la.c_str(), "%lf,%lf,%lf,%lf,%lf", &x[0], &x[1], &x[2], &x[3], &x[4]), 5);
+      ASSERT_EQ(std::sscanf(lb.c_str(), "%lf,%lf,%lf,%lf,%lf", &y[0], &y[1], &y[2], &y[3], &y[4]), 5);
+      for (int c = 2; c < 5; ++c) EXPECT_NEAR(x[c], y[c], 1e-9 * (1.0 + std::abs(y[c])));
+      ++rows;
+    }
+    EXPECT_EQ(rows, 101);
+  }
+  // bad input files name the file, the line and what was expected
+  const CliRun bad = run("lsim dsn70m-elevation --input-file " + write_file("lsim-bad.csv", "time_s,value\n0,1\n0.1,x\n"));
+  EXPECT_EQ(bad.code, 3);
+  EXPECT_TRUE(contains(bad.out, "lsim-bad.csv")) << bad.out;
+  EXPECT_TRUE(contains(bad.out, "lsim-bad.csv:3: key 'value'")) << bad.out;
+  const CliRun back = run("lsim dsn70m-elevation --input-file " + write_file("lsim-back.csv", "0,1\n0.2,1\n0.1,1\n"));
+  EXPECT_EQ(back.code, 3);
+  EXPECT_TRUE(contains(back.out, "increasing")) << back.out;
+  EXPECT_EQ(run("lsim dsn70m-elevation").code, 2);
+  EXPECT_EQ(run("step dsn70m-elevation --dt 1e-9").code, 2);  // 1e10 samples: refused, not allocated
+  EXPECT_EQ(run("step dsn70m-elevation --loop open --input axis-rate").code, 2);
 }
