@@ -22,7 +22,10 @@ const char* const kHelp =
     "Frequency response y(jw)/u(jw) at COUNT log-spaced frequencies (rad/s), computed by\n"
     "one Hessenberg reduction and an O(n^2) solve per frequency. Open loop: u = Q/V to the\n"
     "output rate; closed rate loop: rate command to the output rate (both motor-shaft\n"
-    "rad/s, so dimensionless). CSV columns: omega_rad_s, then for each output\n"
+    "rad/s, so dimensionless). The closed loop's input r is the report's, in tachometer\n"
+    "units before the forward network: its DC gain is about 1/B(0) = P1/Z1 (+21.1 dB on the\n"
+    "70-m axes); a commanded axis rate is r = B(0) times it (0 dB, as antservo linearize and\n"
+    "step --input axis-rate use it). CSV columns: omega_rad_s, then for each output\n"
     "<output>_magnitude_dB (20 log10 |y/u|) and <output>_phase_deg (unwrapped).\n"
     "Without --output all three outputs are written and overlaid in the plot.\n\n"
     "options:\n"
@@ -106,6 +109,11 @@ int run_freqresp(int argc, char** argv) {
     report::JsonWriter w(std::cout);
     w.begin_object().field("model", sel.model.name).field("loop", loop_s).field("modes", axis.modes);
     w.field("structural_damping", axis.damping).field("units", "omega rad/s; magnitude dB (20 log10 |y/u|); phase deg, unwrapped");
+    // the one input scaling (docs/linear-model.md, "Input scaling")
+    w.field("input", loop == linear::Loop::Open ? "u = Q/V, motor rad/s"
+                                                : "r, the rate command in tachometer units (motor rad/s), before the forward network: "
+                                                  "DC gain about 1/B(0); a commanded axis rate is r = B(0) times it");
+    w.field("input_scale_B0", axis.rate_loop.feedback_zero / axis.rate_loop.feedback_pole);
     w.key("omega_rad_s").begin_array();
     for (double v : omega) w.value(v);
     w.end_array();

@@ -34,7 +34,9 @@ const char* const kHelp =
     "The machine's frequency responses from the command (rate or position) to the\n"
     "tachometer, encoder and autocollimator rates, C (jwI - A)^-1 B, are compared with\n"
     "the analytic loop's (0.1 to 300 rad/s, 400 points, and its resonances).\n"
-    "--format octave writes A, B, C for the control toolboxes; --plot also draws the\n"
+    "--format octave writes the model as lin.A, lin.B, lin.C, lin.D with StateName, InputName,\n"
+    "OutputName, the operating point lin.x0, lin.u0 (and ss when the control package or toolbox\n"
+    "is there); --format json holds the same matrices, names and operating point; --plot also draws the\n"
     "analytic poles and the machine's eigenvalues on a pole-zero map, --bode the two\n"
     "sets of frequency responses on a Bode plot (gnuplot).\n";
 
@@ -102,23 +104,43 @@ int run_linearize(int argc, char** argv) {
       return kExitFailure;
   }
 
+  // The operating point: the state y at the end and the inputs there (the command, in
+  // the units of B's input, and the wind torque), and the names of A, B, C, D.
+  const multibody::MachineInputs inputs = sc.inputs();
+  const double t_end = res.end_time;
+  const double u_command = lin.position_input ? (inputs.position_command ? inputs.position_command(t_end) : 0.0)
+                                              : (inputs.rate_command ? inputs.rate_command(t_end) : 0.0);
+  const double u_wind = inputs.wind_torque ? inputs.wind_torque(t_end) : 0.0;
+  const std::vector<std::string> input_names = {lin.position_input ? "position_command_motor_rad" : "rate_command_motor_rad_s",
+                                                "wind_torque_motor_Nm"};
+  const std::vector<std::string> output_names = {"tachometer_motor_rad_s", "encoder_rate_motor_rad_s", "autocollimator_rate_motor_rad_s"};
+  std::vector<std::string> state_names, state_units;
+  for (const auto& st : machine.state_table()) {
+    state_names.push_back(st.name);
+    state_units.push_back(st.unit);
+  }
+  Eigen::MatrixXd Bfull(lin.A.rows(), 2);
+  Bfull.col(0) = lin.B;
+  Bfull.col(1) = lin.B_wind;
+  const Eigen::MatrixXd D = Eigen::MatrixXd::Zero(3, 2);
+  Eigen::VectorXd x0(static_cast<Eigen::Index>(res.final_y.size()));
+  for (std::size_t i = 0; i < res.final_y.size(); ++i) x0(static_cast<Eigen::Index>(i)) = res.final_y[i];
   if (format == "octave") {
-    std::cout << "% antservo linearize " << sc.name << ": A = df/dy of the machine state (q, u, z) at t = " << res.end_time
-              << " s\n";
-    report::write_octave_matrix(std::cout, "A", lin.A);
-    std::cout << "% B = df/dv, v an offset on the " << (lin.position_input ? "position command (motor rad)" : "rate command (motor rad/s)")
-              << "\n";
-    report::write_octave_matrix(std::cout, "B", lin.B);
-    std::cout << "% B_wind = df/dw, w the wind torque (N m at the motor shaft, spread over the structure like the scenario's wind.distribution)\n";
-    report::write_octave_matrix(std::cout, "B_wind", lin.B_wind);
-    std::cout << "% C: tachometer, encoder rate, autocollimator rate (motor rad/s)\n";
-    report::write_octave_matrix(std::cout, "C", lin.C);
-    // The state table (AxisMachine::state_table): y's entries by name, with their SI units.
-    std::cout << "state_names = {";
-    for (std::size_t i = 0; i < machine.state_table().size(); ++i) std::cout << (i ? ", " : "") << "'" << machine.state_table()[i].name << "'";
-    std::cout << "};\nstate_units = {";
-    for (std::size_t i = 0; i < machine.state_table().size(); ++i) std::cout << (i ? ", " : "") << "'" << machine.state_table()[i].unit << "'";
-    std::cout << "};\n";
+    std::cout << "% antservo linearize " << sc.name << ": the machine linearized at t = " << res.end_time << " s, as\n"
+              << "%   dx/dt = A dx + B du,  dy = C dx + D du,  about x0 (the state y: q, u, z; SI units per state_units) and u0.\n"
+              << "% Inputs (columns of B): " << input_names[0] << " (an offset on the command; the rate loop's input is\n"
+              << "% a commanded axis rate times B(0), so its DC gain is close to 1, where antservo linear's closed_loop input r\n"
+              << "% is already in tachometer units: the two sit 20 log10(1/B(0)) dB apart), and " << input_names[1] << "\n"
+              << "% (spread over the structure like the scenario's wind.distribution). Outputs: motor-shaft rad/s.\n";
+    std::cout << "lin = struct();\n";
+    report::write_octave_ss(std::cout, "lin", lin.A, Bfull, lin.C, D, state_names, input_names, output_names);
+    report::write_octave_names(std::cout, "lin.StateUnit", state_units);
+    report::write_octave_matrix(std::cout, "lin.x0", x0);
+    report::write_octave_matrix(std::cout, "lin.u0", Eigen::Vector2d(u_command, u_wind));
+    std::cout << "lin.t0 = " << report::JsonWriter::number(res.end_time) << ";\n";
+    std::cout << "% the same as bare matrices (A, B for the command, B_wind, C), as before\n"
+              << "A = lin.A; B = lin.B(:, 1); B_wind = lin.B(:, 2); C = lin.C;\n"
+              << "state_names = lin.StateName; state_units = lin.StateUnit;\n";
     return kExitOk;
   }
   if (format == "json") {
@@ -129,6 +151,31 @@ int run_linearize(int argc, char** argv) {
     w.end_array().key("state_units").begin_array();
     for (const auto& st : machine.state_table()) w.value(st.unit);
     w.end_array();
+    auto matrix = [&](const char* key, const Eigen::MatrixXd& M) {
+      w.key(key).begin_array();
+      for (Eigen::Index i = 0; i < M.rows(); ++i) {
+        w.begin_array();
+        for (Eigen::Index j = 0; j < M.cols(); ++j) w.value(M(i, j));
+        w.end_array();
+      }
+      w.end_array();
+    };
+    auto names = [&](const char* key, const std::vector<std::string>& v) {
+      w.key(key).begin_array();
+      for (const auto& n : v) w.value(n);
+      w.end_array();
+    };
+    w.field("model", "dx/dt = A dx + B du, dy = C dx + D du about x0, u0 (SI per state_units; outputs motor-shaft rad/s)");
+    matrix("A", lin.A);
+    matrix("B", Bfull);
+    matrix("C", lin.C);
+    matrix("D", D);
+    names("input_names", input_names);
+    names("output_names", output_names);
+    w.key("x0").begin_array();
+    for (double v : res.final_y) w.value(v);
+    w.end_array();
+    w.key("u0").begin_array().value(u_command).value(u_wind).end_array();
     w.field("worst_relative_error", worst);
     w.field("input", input_name).field("reference", std::string("analytic ") + reference_name);
     w.key("frequency_response_worst_relative_difference").begin_object();

@@ -1,5 +1,6 @@
 #include "report/json_writer.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -43,9 +44,10 @@ std::string JsonWriter::escape(const std::string& text) {
 std::string JsonWriter::number(double v) {
   if (!std::isfinite(v)) throw std::domain_error("JSON cannot hold a non-finite number");
   if (v == 0.0) return "0";  // no "-0"
+  // the shortest text that reads back as v (std::to_chars), fixed or scientific
   char b[32];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
+  const auto r = std::to_chars(b, b + sizeof b, v);
+  return std::string(b, r.ptr);
 }
 
 void JsonWriter::before_value() {

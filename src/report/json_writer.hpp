@@ -30,6 +30,8 @@ class JsonWriter {
   }
 
   static std::string escape(const std::string& s);
+  /// The shortest text that reads back as exactly v (std::to_chars): 0.1, not
+  /// 0.10000000000000001; 0 for -0. Every number antservo writes goes through it.
   static std::string number(double v);
 
  private:

@@ -80,9 +80,10 @@ void write_linear_octave(std::ostream& os, const analysis::LinearAnalysis& a) {
       const double B0 = ax.rate_loop.feedback_zero / ax.rate_loop.feedback_pole;
       os << "% Input scaling: r is the rate loop's command in tachometer units (motor rad/s), entering\n"
          << "% before the forward network, as in the report. Its DC gain to the tachometer is 1/B(0) =\n"
-         << "% P1/Z1 = " << num(1.0 / B0) << " (" << num(-20.0 * std::log10(B0)) << " dB), as antservo freqresp --loop closed shows.\n"
-         << "% A commanded axis rate (motor rad/s) enters as r = B(0) times it, DC gain 1 (0 dB): the input of\n"
-         << "% antservo linearize and of the position loop. " << p << ".input_scale_B0 is B(0).\n";
+         << "% P1/Z1 = " << num(1.0 / B0) << " (" << num(-20.0 * std::log10(B0)) << " dB) times L(0)/(1 + L(0)), L(0) the valve loop's DC\n"
+         << "% gain (antservo loop), as antservo freqresp --loop closed shows. A commanded axis rate (motor\n"
+         << "% rad/s) enters as r = B(0) times it (DC gain L(0)/(1 + L(0)), close to 1): the input of antservo\n"
+         << "% linearize, step --input axis-rate and the position loop. " << p << ".input_scale_B0 is B(0).\n";
     }
     os << p << " = struct();\n";
     if (ss.loop == linear::Loop::Closed)

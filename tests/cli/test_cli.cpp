@@ -102,6 +102,14 @@ TEST(Cli, LinearTableCsvOctave) {
   ASSERT_EQ(o.code, 0);
   EXPECT_TRUE(contains(o.stdout_text, "closed_loop.F = ["));
   EXPECT_TRUE(contains(o.stdout_text, "open_loop.zeros.tachometer = ["));
+  // names, a zpk for every output, a guard MATLAB and Octave both answer, the input scaling
+  for (const char* k : {"closed_loop.StateName = {'x1 bullgear rate'", "closed_loop.InputName = {'r = rate command'}",
+                        "closed_loop.OutputName = {'tachometer', 'encoder', 'autocollimator'}", "closed_loop.zpk_tachometer = zpk(",
+                        "closed_loop.zpk_encoder = zpk(", "closed_loop.zpk_autocollimator = zpk(", "open_loop.zpk_encoder = zpk(",
+                        "if any(exist('ss') == [2 5 8]) || ~isempty(which('ss'))", "closed_loop.input_scale_B0 = ",
+                        "'StateName', closed_loop.StateName"})
+    EXPECT_TRUE(contains(o.stdout_text, k)) << k;
+  EXPECT_FALSE(contains(o.stdout_text, "exist('ss') == 2 ||"));
 }
 
 TEST(Cli, SetChangesTheModel) {

@@ -275,8 +275,24 @@ TEST(CliExports, LinearizeNamesItsStatesFromTheStateTable) {
   ASSERT_EQ(n["state_units"].size(), n["states"].as<std::size_t>());
   EXPECT_EQ(n["state_names"][0].as<std::string>(), "q bullgear");
   EXPECT_EQ(n["state_units"][0].as<std::string>(), "rad");
+  // the model itself, with its operating point: A (n x n), B (command, wind), C, D; x0 the
+  // state at the end, u0 the command there (0.004 deg/s = 0.004 pi/180 N_r motor rad/s,
+  // N_r = 28700) and no wind
+  const std::size_t ns = n["states"].as<std::size_t>();
+  ASSERT_EQ(n["A"].size(), ns);
+  EXPECT_EQ(n["A"][0].size(), ns);
+  EXPECT_EQ(n["B"].size(), ns);
+  EXPECT_EQ(n["B"][0].size(), 2u);
+  EXPECT_EQ(n["C"].size(), 3u);
+  EXPECT_EQ(n["D"].size(), 3u);
+  EXPECT_EQ(n["x0"].size(), ns);
+  EXPECT_NEAR(n["u0"][0].as<double>(), 0.004 * M_PI / 180.0 * 28700.0, 1e-9);
+  EXPECT_EQ(n["u0"][1].as<double>(), 0.0);
+  EXPECT_EQ(n["input_names"][0].as<std::string>(), "rate_command_motor_rad_s");
+  EXPECT_EQ(n["output_names"][2].as<std::string>(), "autocollimator_rate_motor_rad_s");
   const CliRun o = run("linearize " + slow + " --format octave");
   ASSERT_EQ(o.code, 0) << o.out;
-  EXPECT_TRUE(contains(o.stdout_text, "state_names = {'q bullgear', 'q mode 1'")) << o.stdout_text.substr(0, 200);
-  EXPECT_TRUE(contains(o.stdout_text, "B_wind = [")) << o.stdout_text.substr(0, 200);
+  for (const char* k : {"lin.StateName = {'q bullgear', 'q mode 1'", "lin.InputName = {'rate_command_motor_rad_s', 'wind_torque_motor_Nm'}",
+                        "lin.x0 = [", "lin.u0 = [", "'OutputName', lin.OutputName", "B_wind = lin.B(:, 2)"})
+    EXPECT_TRUE(contains(o.stdout_text, k)) << k;
 }
