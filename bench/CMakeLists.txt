@@ -3,8 +3,8 @@ target_link_libraries(bench_frequency_response PRIVATE antservo_linear benchmark
 
 add_executable(bench_simulation bench_simulation.cpp)
 target_link_libraries(bench_simulation PRIVATE antservo_nonlinear)
-target_compile_definitions(bench_simulation PRIVATE ANTSERVO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_compile_definitions(bench_simulation PRIVATE ANTSERVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(bench_study bench_study.cpp)
 target_link_libraries(bench_study PRIVATE antservo_nonlinear)
-target_compile_definitions(bench_study PRIVATE ANTSERVO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_compile_definitions(bench_study PRIVATE ANTSERVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

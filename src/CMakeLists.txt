@@ -1,3 +1,10 @@
+# <antservo/linear/rate_loop_model.hpp> works in the build tree too (for a consumer
+# that adds this tree with add_subdirectory): include/antservo is a link to src.
+file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/include)
+if(NOT EXISTS ${PROJECT_BINARY_DIR}/include/antservo)
+  file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/include/antservo SYMBOLIC)
+endif()
+
 # Linear core: model description, linear system, analyses, report writers.
 # It depends on Eigen and yaml-cpp only; the nonlinear machine (Simbody,
 # SUNDIALS) will live in src/hydraulics, src/multibody and src/simulation.
@@ -11,7 +18,7 @@ add_library(antservo_linear STATIC
   io/sha256.cpp
   io/input_file.cpp
   io/output_file.cpp
-  ${CMAKE_BINARY_DIR}/generated/embedded_files.cpp
+  ${PROJECT_BINARY_DIR}/generated/embedded_files.cpp
   linear/lumped_axis.cpp
   linear/rate_loop_model.cpp
   analysis/poles_zeros.cpp
@@ -28,7 +35,7 @@ add_library(antservo_linear STATIC
   report/gnuplot.cpp
   report/svg_chart.cpp
 )
-target_include_directories(antservo_linear PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(antservo_linear PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include> $<INSTALL_INTERFACE:include/antservo> $<INSTALL_INTERFACE:include>)
 target_link_libraries(antservo_linear PUBLIC Eigen3::Eigen yaml-cpp)
 
 # Physics of the nonlinear machine as plain functions (no Simbody): fluid power,
@@ -43,7 +50,7 @@ add_library(antservo_physics STATIC
   control/rate_loop_controller.cpp
   drivetrain/gear_mesh.cpp
 )
-target_include_directories(antservo_physics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(antservo_physics PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include> $<INSTALL_INTERFACE:include/antservo> $<INSTALL_INTERFACE:include>)
 target_link_libraries(antservo_physics PUBLIC antservo_linear)
 
 # SUNDIALS CVODE, isolated: the static SUNDIALS archives go into this shared
@@ -54,7 +61,7 @@ find_library(SUNDIALS_NVECSERIAL_A NAMES libsundials_nvecserial.a REQUIRED)
 find_library(SUNDIALS_SUNMATDENSE_A NAMES libsundials_sunmatrixdense.a REQUIRED)
 find_library(SUNDIALS_SUNLINSOLDENSE_A NAMES libsundials_sunlinsoldense.a REQUIRED)
 add_library(antservo_cvode SHARED simulation/cvode_integrator.cpp)
-target_include_directories(antservo_cvode PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(antservo_cvode PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include> $<INSTALL_INTERFACE:include/antservo> $<INSTALL_INTERFACE:include>)
 set_target_properties(antservo_cvode PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 target_link_libraries(antservo_cvode PRIVATE Eigen3::Eigen
   ${SUNDIALS_CVODE_A} ${SUNDIALS_SUNLINSOLDENSE_A} ${SUNDIALS_SUNMATDENSE_A} ${SUNDIALS_NVECSERIAL_A})
@@ -81,7 +88,7 @@ add_library(antservo_nonlinear STATIC
   simulation/output_table.cpp
   simulation/drive_figures.cpp
 )
-target_include_directories(antservo_nonlinear PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${Simbody_INCLUDE_DIR})
+target_include_directories(antservo_nonlinear PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include> $<INSTALL_INTERFACE:include/antservo> $<INSTALL_INTERFACE:include> ${Simbody_INCLUDE_DIR})
 target_link_libraries(antservo_nonlinear PUBLIC antservo_physics antservo_linear antservo_cvode ${Simbody_LIBRARIES})
 # Debian's Simbody 3.7 is built without NDEBUG and some of its inline classes change
 # layout under NDEBUG (seen: a crash in ListOfDependents at realizeTopology), so
@@ -111,3 +118,21 @@ add_executable(antservo
   cli/command_report.cpp
 )
 target_link_libraries(antservo PRIVATE antservo_cli antservo_linear antservo_nonlinear)
+
+# The package's names (antservo::linear, antservo::nonlinear, antservo::antservo for
+# all): the same for a consumer of the installed package (cmake/install.cmake) and
+# for one that adds this tree with add_subdirectory.
+set_target_properties(antservo_linear PROPERTIES EXPORT_NAME linear)
+set_target_properties(antservo_physics PROPERTIES EXPORT_NAME physics)
+set_target_properties(antservo_cvode PROPERTIES EXPORT_NAME cvode)
+set_target_properties(antservo_nonlinear PROPERTIES EXPORT_NAME nonlinear)
+add_library(antservo_all INTERFACE)
+target_link_libraries(antservo_all INTERFACE antservo_linear antservo_nonlinear)
+set_target_properties(antservo_all PROPERTIES EXPORT_NAME antservo)
+add_library(antservo::linear ALIAS antservo_linear)
+add_library(antservo::physics ALIAS antservo_physics)
+add_library(antservo::nonlinear ALIAS antservo_nonlinear)
+add_library(antservo::antservo ALIAS antservo_all)
+# The installed program finds its shared CVODE library next to it.
+set_target_properties(antservo PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+set_target_properties(antservo_cvode PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})

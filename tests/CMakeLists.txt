@@ -24,7 +24,7 @@ target_link_libraries(antservo_tests PRIVATE antservo_linear antservo_physics GT
 target_include_directories(antservo_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(antservo_tests PRIVATE
   ANTSERVO_EXE="$<TARGET_FILE:antservo>"
-  ANTSERVO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  ANTSERVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(antservo_tests antservo)
 
 add_executable(antservo_nonlinear_tests
@@ -45,18 +45,24 @@ add_executable(antservo_nonlinear_tests
 )
 target_link_libraries(antservo_nonlinear_tests PRIVATE antservo_nonlinear GTest::gtest)
 target_compile_definitions(antservo_nonlinear_tests PRIVATE
-  ANTSERVO_SOURCE_DIR="${CMAKE_SOURCE_DIR}" ANTSERVO_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  ANTSERVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ANTSERVO_BINARY_DIR="${PROJECT_BINARY_DIR}")
 gtest_discover_tests(antservo_nonlinear_tests DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(antservo_tests DISCOVERY_TIMEOUT 60)
 
 # antservo study --slurm on a one-node cluster started on this machine (root, from
 # Debian's slurm-wlm and munge): fails with the reason when the cluster cannot start.
 add_test(NAME StudySlurm.OneNodeClusterMatchesTheJobsRun
-         COMMAND bash ${CMAKE_SOURCE_DIR}/tests/cli/test_study_slurm.sh $<TARGET_FILE:antservo> ${CMAKE_SOURCE_DIR})
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/test_study_slurm.sh $<TARGET_FILE:antservo> ${PROJECT_SOURCE_DIR})
 set_tests_properties(StudySlurm.OneNodeClusterMatchesTheJobsRun PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 
 # antservo report's page in headless Chromium (Debian's chromium) and its charts by
 # rsvg-convert (librsvg2-bin).
 add_test(NAME StudyReport.OpensInHeadlessChromiumWithEveryPlot
-         COMMAND bash ${CMAKE_SOURCE_DIR}/tests/cli/test_report_chromium.sh $<TARGET_FILE:antservo>)
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/test_report_chromium.sh $<TARGET_FILE:antservo>)
 set_tests_properties(StudyReport.OpensInHeadlessChromiumWithEveryPlot PROPERTIES TIMEOUT 300)
+
+# The C++ package: installed into a temporary prefix and used by a consumer through
+# find_package(antservo), pkg-config and add_subdirectory (tests/package).
+add_test(NAME Package.InstallFindPackagePkgConfigAddSubdirectory
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/package/test_package.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} "${ANTSERVO_SANITIZE}")
+set_tests_properties(Package.InstallFindPackagePkgConfigAddSubdirectory PROPERTIES TIMEOUT 900)
