@@ -1,10 +1,13 @@
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
 
 #include "analysis/frequency_response.hpp"
 #include "cli/arguments.hpp"
+#include "io/output_file.hpp"
 #include "io/text.hpp"
 #include "cli/commands.hpp"
 #include "linear/rate_loop_model.hpp"
@@ -88,23 +91,66 @@ int run_freqresp(int argc, char** argv) {
   const analysis::FrequencyResponse fr(ss.F, ss.G, C);
   const std::vector<double> omega = analysis::log_space(range.from, range.to, range.count);
 
-  std::vector<report::BodeSeries> series(outputs.size());
-  std::vector<std::complex<double>> response(omega.size() * outputs.size());
+  // CSV without a plot streams: chunks of frequencies evaluated, formatted (std::to_chars,
+  // shortest round-trip) into one buffer and written, so memory stays bounded and
+  // the process costs little more than the computation.
+  const std::size_t m = outputs.size();
+  const bool stream = format == "csv" && plot.empty();
+  std::vector<report::BodeSeries> series(m);
+  for (std::size_t k = 0; k < m; ++k) series[k].name = linear::to_string(outputs[k]);
+  if (stream) {
+    std::string out = "omega_rad_s";
+    for (auto o : outputs) out += std::string(",") + linear::to_string(o) + "_magnitude_dB," + linear::to_string(o) + "_phase_deg";
+    out += '\n';
+    constexpr std::size_t kChunk = 4096;
+    std::vector<std::complex<double>> response(kChunk * m);
+    std::vector<double> last_phase(m, 0.0);
+    for (std::size_t i0 = 0; i0 < omega.size(); i0 += kChunk) {
+      const std::size_t n = std::min(kChunk, omega.size() - i0);
+      fr.evaluate_many(omega.data() + i0, n, response.data());
+      out.reserve(out.size() + n * (24 + 48 * m));
+      for (std::size_t i = 0; i < n; ++i) {
+        report::JsonWriter::append_number(out, omega[i0 + i]);
+        for (std::size_t k = 0; k < m; ++k) {
+          const std::complex<double> y = response[i * m + k];
+          const double mag = std::abs(y);
+          double ph = std::arg(y) * (180.0 / M_PI);
+          if (i0 + i > 0) ph += 360.0 * std::round((last_phase[k] - ph) / 360.0);  // unwrapped, as BodeSeries does
+          last_phase[k] = ph;
+          out += ',';
+          report::JsonWriter::append_number(out, mag > 0.0 ? 20.0 * std::log10(mag) : -400.0);
+          out += ',';
+          report::JsonWriter::append_number(out, ph);
+        }
+        out += '\n';
+      }
+      if (std::fwrite(out.data(), 1, out.size(), stdout) != out.size()) throw io::WriteError("standard output", std::strerror(errno));
+      out.clear();
+    }
+    if (std::fflush(stdout) != 0) throw io::WriteError("standard output", std::strerror(errno));
+    return kExitOk;
+  }
+  std::vector<std::complex<double>> response(omega.size() * m);
   fr.evaluate_many(omega.data(), omega.size(), response.data());
-  for (std::size_t k = 0; k < outputs.size(); ++k) series[k].name = linear::to_string(outputs[k]);
   for (std::size_t i = 0; i < omega.size(); ++i)
-    for (std::size_t k = 0; k < outputs.size(); ++k) series[k].append(omega[i], response[i * outputs.size() + k]);
+    for (std::size_t k = 0; k < m; ++k) series[k].append(omega[i], response[i * m + k]);
 
   if (format == "csv") {
-    std::cout << "omega_rad_s";
-    for (auto o : outputs) std::cout << ',' << linear::to_string(o) << "_magnitude_dB," << linear::to_string(o) << "_phase_deg";
-    std::cout << '\n';
+    std::string out = "omega_rad_s";
+    for (auto o : outputs) out += std::string(",") + linear::to_string(o) + "_magnitude_dB," + linear::to_string(o) + "_phase_deg";
+    out += '\n';
     for (std::size_t i = 0; i < omega.size(); ++i) {
-      std::cout << report::JsonWriter::number(omega[i]);
-      for (const auto& s : series)
-        std::cout << ',' << report::JsonWriter::number(s.magnitude_db[i]) << ',' << report::JsonWriter::number(s.phase_deg[i]);
-      std::cout << '\n';
+      report::JsonWriter::append_number(out, omega[i]);
+      for (const auto& sr : series) {
+        out += ',';
+        report::JsonWriter::append_number(out, sr.magnitude_db[i]);
+        out += ',';
+        report::JsonWriter::append_number(out, sr.phase_deg[i]);
+      }
+      out += '\n';
     }
+    std::fwrite(out.data(), 1, out.size(), stdout);
+    std::fflush(stdout);
   } else {
     report::JsonWriter w(std::cout);
     w.begin_object().field("model", sel.model.name).field("loop", loop_s).field("modes", axis.modes);

@@ -46,13 +46,16 @@ const char* const kHelp =
     "                   spectral rms under a gust), slew (overshoot, settling time to\n"
     "                   1 mdeg, peak acceleration, time in slew mode); the drive's and the\n"
     "                   position loop's numbers with their sources; integrator statistics\n"
-    "  rates.svg, errors.svg, hydraulics.svg, meshes.svg   gnuplot plots\n"
+    "  rates.svg, errors.svg, hydraulics.svg, meshes.svg   gnuplot plots, rendered from the\n"
+    "              CSV after the run in one gnuplot process (not with --no-plot); limits drawn:\n"
+    "              supply, relief and absolute-zero pressure, rated current, the mesh flanks\n"
     "  gust_spectrum.csv  with a gust wind: its target torque (axis N-m^2/Hz) and speed spectra\n"
     "The CSV is written as the run goes: a failed run keeps what it computed, and the\n"
     "summary says where and why it stopped (exit 1).\n\n"
     "options:\n"
     "  --set KEY=VALUE      override a scenario key (dotted, VALUE as YAML)\n"
     "  --out DIR            output folder\n"
+    "  --no-plot            write the CSV and summary only (no gnuplot)\n"
     "  --integrator I       override the scenario's integrator\n"
     "  --describe           print the drive's numbers (supply, volumes, valve, leakage,\n"
     "                       torque, accelerations) and the position loop's with their\n"
@@ -64,7 +67,7 @@ const char* const kHelp =
 }  // namespace
 
 int run_simulate(int argc, char** argv) {
-  const Arguments args = parse(argc, argv, 2, {"--set", "--out", "--integrator", "--derivative"}, {"--describe"});
+  const Arguments args = parse(argc, argv, 2, {"--set", "--out", "--integrator", "--derivative"}, {"--describe", "--no-plot"});
   if (args.help) {
     std::cout << kHelp;
     return kExitOk;
@@ -221,23 +224,39 @@ int run_simulate(int argc, char** argv) {
     io::write_file(dir + "/gust_spectrum.csv", gs.str());
   }
   int rc = res.completed ? kExitOk : kExitFailure;
-  try {
+  const bool plots = args.flags.count("--no-plot") == 0;
+  if (plots) try {
+    // Rendered from the CSV after the run, all four in one gnuplot process, so that the
+    // run's wall time is the integrator's.
     const std::string title = sc.name + " (" + sc.model.name + ")";
     // Columns by name from the time-series table (simulation/output_table.hpp).
     auto col = [](const char* name) { return simulation::timeseries_column(name); };
-    report::write_timeseries_plot(dir + "/rates.svg", title, csv_path,
-                                  {{"rate, axis deg/s", {{col("rate_command_deg_s"), "command"}, {col("tachometer_deg_s"), "tachometer"},
-                                                         {col("encoder_rate_deg_s"), "encoder"}}}});
-    report::write_timeseries_plot(dir + "/errors.svg", title, csv_path,
-                                  {{"position error, mdeg", {{col("encoder_error_mdeg"), "encoder"}, {col("autocollimator_error_mdeg"), "autocollimator"}}}});
-    report::write_timeseries_plot(dir + "/hydraulics.svg", title, csv_path,
-                                  {{"pressure, psia", {{col("P_A_psia"), "P_A"}, {col("P_B_psia"), "P_B"}}},
-                                   {"valve current, mA", {{col("valve_current_mA"), "current"}}}});
-    report::write_timeseries_plot(dir + "/meshes.svg", title, csv_path,
-                                  {{"mesh deflection, motor mrad", {{col("mesh1_deflection_mrad"), "mesh 1"}, {col("mesh2_deflection_mrad"), "mesh 2"},
-                                                                    {col("mesh3_deflection_mrad"), "mesh 3"}, {col("mesh4_deflection_mrad"), "mesh 4"}}},
-                                   {"mesh torque, N-m", {{col("mesh1_torque_Nm"), "mesh 1"}, {col("mesh2_torque_Nm"), "mesh 2"},
-                                                         {col("mesh3_torque_Nm"), "mesh 3"}, {col("mesh4_torque_Nm"), "mesh 4"}}}});
+    const double psi = 6894.757293168361, atm = 101325.0;
+    std::vector<report::LimitLine> pressure_limits = {{(sc.drive.P_S + atm) / psi, "supply"}, {0.0, "absolute zero"}};
+    if (sc.drive.relief_pressure > 0.0) pressure_limits.push_back({(sc.drive.relief_pressure + atm) / psi, "relief"});
+    std::vector<report::LimitLine> mesh_limits;
+    if (sc.machine.backlash && sc.machine.clearance > 0.0)
+      mesh_limits = {{500.0 * sc.machine.clearance, "flank (+clearance/2)"}, {-500.0 * sc.machine.clearance, "flank (-clearance/2)"}};
+    report::write_timeseries_plots(
+        csv_path,
+        {{dir + "/rates.svg", title,
+          {{"rate, axis deg/s", {{col("rate_command_deg_s"), "command"}, {col("tachometer_deg_s"), "tachometer"}, {col("encoder_rate_deg_s"), "encoder"}}}},
+          {}},
+         {dir + "/errors.svg", title,
+          {{"position error, mdeg", {{col("encoder_error_mdeg"), "encoder"}, {col("autocollimator_error_mdeg"), "autocollimator"}}}},
+          {}},
+         {dir + "/hydraulics.svg", title,
+          {{"pressure, psia", {{col("P_A_psia"), "P_A"}, {col("P_B_psia"), "P_B"}}, pressure_limits},
+           {"valve current, mA", {{col("valve_current_mA"), "current"}}, {{sum.valve_current_limit_mA, "rated"}, {-sum.valve_current_limit_mA, "-rated"}}}},
+          {}},
+         {dir + "/meshes.svg", title,
+          {{"mesh deflection, motor mrad",
+            {{col("mesh1_deflection_mrad"), "mesh 1"}, {col("mesh2_deflection_mrad"), "mesh 2"}, {col("mesh3_deflection_mrad"), "mesh 3"},
+             {col("mesh4_deflection_mrad"), "mesh 4"}},
+            mesh_limits},
+           {"mesh torque, N-m",
+            {{col("mesh1_torque_Nm"), "mesh 1"}, {col("mesh2_torque_Nm"), "mesh 2"}, {col("mesh3_torque_Nm"), "mesh 3"}, {col("mesh4_torque_Nm"), "mesh 4"}}}},
+          {}}});
   } catch (const report::PlotError& e) {
     std::cerr << "antservo simulate: " << e.what() << "\n";
     rc = rc == kExitOk ? kExitFailure : rc;
@@ -248,7 +267,8 @@ int run_simulate(int argc, char** argv) {
               sum.peak_encoder_error_mdeg, sum.peak_pressure_psig, sum.time_in_saturation_s, sum.backlash_openings, res.stats.steps,
               res.stats.wall_seconds);
   if (!res.completed) std::fprintf(stderr, "antservo simulate: %s\n", res.stop_reason.c_str());
-  std::printf("written: %s, %s, plots in %s\n", csv_path.c_str(), json_path.c_str(), dir.c_str());
+  if (plots) std::printf("written: %s, %s, plots in %s\n", csv_path.c_str(), json_path.c_str(), dir.c_str());
+  else std::printf("written: %s, %s (--no-plot)\n", csv_path.c_str(), json_path.c_str());
   return rc;
 }
 

@@ -57,19 +57,24 @@ std::string terminal_for(const std::string& path, int width, int height) {
 }
 
 namespace {
-void run_gnuplot(const std::string& script, const std::string& path) {
+std::string g_last_messages;
+
+void run_gnuplot(const std::string& script, const std::vector<std::string>& paths) {
+  const std::string path = paths.empty() ? std::string() : paths.front();
   if (std::system("command -v gnuplot >/dev/null 2>&1") != 0)
     throw PlotError("gnuplot is not installed (scripts/install-deps.sh installs gnuplot-nox); no plot written to " + path);
-  // The output file must be writable before gnuplot runs (gnuplot would otherwise
-  // write the plot to its standard output); creating it here also says why not.
-  try {
-    io::OutputFile probe(path);
-    probe.close();
-  } catch (const io::WriteError& e) {
-    throw PlotError(e.what());
+  // The output files must be writable before gnuplot runs (gnuplot would otherwise
+  // write the plot to its standard output); creating them here also says why not.
+  for (const auto& p : paths) {
+    try {
+      io::OutputFile probe(p);
+      probe.close();
+    } catch (const io::WriteError& e) {
+      throw PlotError(e.what());
+    }
   }
   // gnuplot's messages go to a private temporary file: shown with the error when it
-  // fails, never leaked to the terminal as warnings.
+  // fails, and said as a warning (never raw) when it succeeds with messages.
   char log_name[] = "/tmp/antservo-gnuplot-XXXXXX";
   const int log_fd = mkstemp(log_name);
   if (log_fd < 0) throw PlotError("cannot create a temporary file for gnuplot's messages");
@@ -94,10 +99,16 @@ void run_gnuplot(const std::string& script, const std::string& path) {
   std::remove(log_name);
   const int rc = status == -1 ? -1 : (WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status));
   if (rc != 0) throw PlotError("gnuplot failed writing " + path + " (exit " + std::to_string(rc) + ")" + (messages.empty() ? "" : ": " + messages));
-  struct stat st {};
-  if (::stat(path.c_str(), &st) != 0 || st.st_size == 0)
-    throw PlotError("gnuplot wrote nothing to " + path + (messages.empty() ? "" : ": " + messages));
+  for (const auto& q : paths) {
+    struct stat st {};
+    if (::stat(q.c_str(), &st) != 0 || st.st_size == 0)
+      throw PlotError("gnuplot wrote nothing to " + q + (messages.empty() ? "" : ": " + messages));
+  }
+  g_last_messages = messages;
+  if (!messages.empty()) std::fprintf(stderr, "antservo: gnuplot warning writing %s: %s\n", path.c_str(), messages.c_str());
 }
+
+void run_gnuplot(const std::string& script, const std::string& path) { run_gnuplot(script, std::vector<std::string>{path}); }
 
 /// For each 1-based column of `csv` asked for, whether any data row has a finite value there.
 std::vector<bool> columns_with_data(const std::string& csv, const std::vector<int>& columns) {
@@ -125,14 +136,19 @@ std::vector<bool> columns_with_data(const std::string& csv, const std::vector<in
 }
 }  // namespace
 
-void write_timeseries_plot(const std::string& path, const std::string& title, const std::string& csv,
-                           const std::vector<Panel>& panels, const ColumnAxis& x) {
+const std::string& last_gnuplot_messages() { return g_last_messages; }
+
+namespace {
+std::string timeseries_script(const TimeseriesPlot& p, const std::string& csv) {
+  const auto& panels = p.panels;
+  const auto& x = p.x;
   std::ostringstream s;
-  s << terminal_for(path, 900, 260 * static_cast<int>(panels.size()) + 60) << "\nset output " << quote(path) << "\n"
-    << "set termoption noenhanced\nset datafile separator ','\nset datafile missing 'NaN'\nset grid\nset key top right\nset lmargin 12\n"
-    << (x.log ? "set logscale x\n" : "");
+  s << terminal_for(p.path, 1000, 260 * static_cast<int>(panels.size()) + 60) << "\nset output " << quote(p.path) << "\n"
+    << "reset\nset termoption noenhanced\nset datafile separator ','\nset datafile missing 'NaN'\nset grid\n"
+    << "set key outside right top vertical Left reverse\nset lmargin 12\nset rmargin 30\n"
+    << (x.log ? "set logscale x\n" : "unset logscale x\n");
   if (x.from < x.to) s << "set xrange [" << x.from << ":" << x.to << "]\n";
-  s << "set multiplot layout " << panels.size() << ",1 title " << quote(title) << "\n";
+  s << "set multiplot layout " << panels.size() << ",1 title " << quote(p.title) << "\n";
   for (std::size_t i = 0; i < panels.size(); ++i) {
     // A column with no finite value (e.g. no backlash opening in any run) is drawn
     // as an empty legend entry: gnuplot refuses a plot whose points are all undefined.
@@ -146,16 +162,37 @@ void write_timeseries_plot(const std::string& path, const std::string& title, co
     s << "plot ";
     for (std::size_t k = 0; k < panels[i].columns.size(); ++k) {
       s << (k ? ", " : "");
+      // colour and dash type by series: identical traces (encoder under
+      // autocollimator, mesh 1 under mesh 2) stay distinguishable
+      const std::string style = " lw 1.5 lc " + std::to_string(k + 1) + " dt " + std::to_string(k + 1);
       if (has[k])
         s << quote(csv) << " using 1:" << panels[i].columns[k].first << " with " << (x.points ? "linespoints pt 7 ps 0.8" : "lines")
-          << " lw 1.5 title " << quote(panels[i].columns[k].second);
+          << style << " title " << quote(panels[i].columns[k].second);
       else
-        s << "NaN with lines lw 1.5 title " << quote(panels[i].columns[k].second + " (no data)");
+        s << "NaN with lines" << style << " title " << quote(panels[i].columns[k].second + " (no data)");
     }
+    for (const auto& l : panels[i].limits)
+      s << ", " << l.value << " with lines lw 1 lc rgb 'black' dt 3 title " << quote(l.label);
     s << "\n";
   }
   s << "unset multiplot\nset output\n";
-  run_gnuplot(s.str(), path);
+  return s.str();
+}
+}  // namespace
+
+void write_timeseries_plots(const std::string& csv, const std::vector<TimeseriesPlot>& plots) {
+  std::string script;
+  std::vector<std::string> paths;
+  for (const auto& p : plots) {
+    script += timeseries_script(p, csv);
+    paths.push_back(p.path);
+  }
+  run_gnuplot(script, paths);
+}
+
+void write_timeseries_plot(const std::string& path, const std::string& title, const std::string& csv,
+                           const std::vector<Panel>& panels, const ColumnAxis& x) {
+  write_timeseries_plots(csv, {TimeseriesPlot{path, title, panels, x}});
 }
 
 void write_bode_plot(const std::string& path, const std::string& title, const std::vector<BodeSeries>& series) {

@@ -31,10 +31,19 @@ class PlotError : public std::runtime_error {
 /// extension, gnuplot failure).
 void write_bode_plot(const std::string& path, const std::string& title, const std::vector<BodeSeries>& series);
 
-/// One panel of a time-series plot: CSV columns (1-based) against column 1.
+/// A horizontal line across a panel: a limit (supply pressure, absolute zero, the
+/// clearance band), drawn dashed in black with its label.
+struct LimitLine {
+  double value = 0.0;
+  std::string label;
+};
+/// One panel of a time-series plot: CSV columns (1-based) against column 1. Each
+/// column gets its own colour and dash type, so identical traces stay apart; the
+/// legend sits outside the plot area, right of it.
 struct Panel {
   std::string ylabel;
   std::vector<std::pair<int, std::string>> columns;  ///< column, legend
+  std::vector<LimitLine> limits;
 };
 /// The x axis of a column plot: time by default; a swept value for a sweep.
 struct ColumnAxis {
@@ -46,6 +55,18 @@ struct ColumnAxis {
 /// Stacked panels of CSV columns against column 1, from a CSV file with a header row.
 void write_timeseries_plot(const std::string& path, const std::string& title, const std::string& csv,
                            const std::vector<Panel>& panels, const ColumnAxis& x = {});
+
+/// Several such plots of one CSV file, all rendered by one gnuplot process.
+struct TimeseriesPlot {
+  std::string path, title;
+  std::vector<Panel> panels;
+  ColumnAxis x;
+};
+void write_timeseries_plots(const std::string& csv, const std::vector<TimeseriesPlot>& plots);
+
+/// gnuplot's messages from the last successful run (warnings), empty when it printed
+/// none; antservo also says them on stderr, prefixed "gnuplot warning".
+const std::string& last_gnuplot_messages();
 
 /// One set of roots on a pole-zero map.
 struct RootSeries {

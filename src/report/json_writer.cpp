@@ -50,6 +50,17 @@ std::string JsonWriter::number(double v) {
   return std::string(b, r.ptr);
 }
 
+void JsonWriter::append_number(std::string& out, double v) {
+  if (!std::isfinite(v)) throw std::domain_error("JSON cannot hold a non-finite number");
+  if (v == 0.0) {
+    out += '0';
+    return;
+  }
+  char b[32];
+  const auto r = std::to_chars(b, b + sizeof b, v);
+  out.append(b, r.ptr);
+}
+
 void JsonWriter::before_value() {
   if (after_key_) {
     after_key_ = false;

@@ -33,6 +33,8 @@ class JsonWriter {
   /// The shortest text that reads back as exactly v (std::to_chars): 0.1, not
   /// 0.10000000000000001; 0 for -0. Every number antservo writes goes through it.
   static std::string number(double v);
+  /// number(v) appended to `out` without a temporary (the fast path of bulk CSV output).
+  static void append_number(std::string& out, double v);
 
  private:
   void before_value();
