@@ -55,6 +55,11 @@ int run_validate(int argc, char** argv) {
   int failed = 0;
   for (const auto& r : results) {
     if (!r.pass()) ++failed;
+    if (quiet && r.pass()) {
+      // one line per set: the verdict and the worst pole error (a failure gets the details)
+      std::printf("PASS %s: poles %.2e\n", r.label().c_str(), r.poles.worst_relative_error());
+      continue;
+    }
     std::printf("%s %s\n", r.pass() ? "PASS" : "FAIL", r.label().c_str());
     std::printf("     poles: worst relative error %.2e (tolerance %.0e) %s\n", r.poles.worst_relative_error(),
                 r.set.pole_tolerance, r.poles_pass ? "pass" : "FAIL");

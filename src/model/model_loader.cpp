@@ -260,4 +260,6 @@ AxisModel load_model(const std::string& path_or_name, const std::vector<input::O
   throw input::InputError(path_or_name, 0, "", "no such file, and not a built-in model (built-in:" + list + ")");
 }
 
+const std::vector<std::string>& model_file_keys() { return kTopKeys; }
+
 }  // namespace antservo::model

@@ -26,6 +26,11 @@ AxisModel parse_model(const std::string& text, const std::string& file,
 AxisModel load_model(const std::string& path_or_name,
                      const std::vector<input::Override>& overrides = {}, const LoadRequest& request = {});
 
+/// The top-level keys of a model file (name, axis, J_B, rate_loop, ...): a scenario's
+/// --set routes an override whose first component is one of them (and not a scenario
+/// key) to its model.
+const std::vector<std::string>& model_file_keys();
+
 /// Names of the four built-in models of Table 5.
 std::vector<std::string> builtin_model_names();
 /// Text of a built-in file by its source path ("models/x.yaml", "validation/table6.yaml"); throws if absent.

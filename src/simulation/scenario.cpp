@@ -325,7 +325,26 @@ Scenario load_scenario(const std::string& path, const std::vector<input::Overrid
   return parse_scenario(io::read_input_file(path, "scenario file"), path, overrides);
 }
 
-Scenario parse_scenario(const std::string& text, const std::string& path, const std::vector<input::Override>& overrides) {
+Scenario parse_scenario(const std::string& text, const std::string& path, const std::vector<input::Override>& all_overrides) {
+  // An override of a model-file key (rate_loop.K_r, mode_frequencies, or any of them
+  // behind model., e.g. model.rate_loop.K_r) goes to the scenario's model; the rest
+  // to the scenario.
+  std::vector<input::Override> overrides, model_overrides;
+  static const std::vector<std::string> scenario_keys = {"name", "model", "modes", "damping", "units", "machine", "drive", "command",
+                                                         "wind", "duration", "output_interval", "tolerance", "integrator", "derivative",
+                                                         "pointing", "max_steps_per_second"};
+  for (const auto& o : all_overrides) {
+    const std::string head = o.key.substr(0, o.key.find('.'));
+    const auto& mk = model::model_file_keys();
+    if (o.key.rfind("model.", 0) == 0 && o.key.size() > 6) {
+      model_overrides.push_back({o.key.substr(6), o.value});
+    } else if (std::find(scenario_keys.begin(), scenario_keys.end(), head) == scenario_keys.end() &&
+               std::find(mk.begin(), mk.end(), head) != mk.end()) {
+      model_overrides.push_back(o);
+    } else {
+      overrides.push_back(o);
+    }
+  }
   Document doc(text, path, overrides);
   const YAML::Node& root = doc.root();
   doc.reject_unknown_keys(root, "", {"name", "model", "modes", "damping", "units", "machine", "drive", "command",
@@ -371,7 +390,7 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
     s.lump.modes = static_cast<int>(doc.integer(m, "modes", 1, model::kMaxModes));
     req.modes = s.lump.modes;
   }
-  s.model = model::load_model(model_path, {}, req);
+  s.model = model::load_model(model_path, model_overrides, req);
   if (YAML::Node d = root["damping"]; d.IsDefined()) {
     const double z = doc.number(d, "damping");
     if (z < 0.0 || z >= 1.0) doc.fail("damping", d, "expected a damping ratio in [0, 1), got " + d.Scalar());

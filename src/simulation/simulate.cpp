@@ -102,25 +102,26 @@ constexpr long kStepsPerCall = 5000;  ///< CVODE steps between budget and stop c
 double step_budget(const SimulationOptions& o, double t) {
   return static_cast<double>(o.min_step_budget) + o.max_steps_per_second * std::max(0.0, t);
 }
-std::string describe_state(const multibody::MachineSample& s);
-std::string over_budget(const SimulationOptions& o, long steps, const multibody::MachineSample& s) {
+std::string describe_state(const multibody::MachineSample& s, double gear_ratio);
+std::string over_budget(const SimulationOptions& o, long steps, const multibody::MachineSample& s, double gear_ratio) {
   std::ostringstream os;
-  os << "work budget exceeded at " << describe_state(s) << ": " << steps << " integrator steps, more than " << o.min_step_budget
+  os << "work budget exceeded at " << describe_state(s, gear_ratio) << ": " << steps << " integrator steps, more than " << o.min_step_budget
      << " + " << o.max_steps_per_second << " per simulated second (scenario key max_steps_per_second); the machine is too stiff "
      << "for this input or the input drives it to a singular state (the rows up to here are kept)";
   return os.str();
 }
 
-std::string describe_state(const multibody::MachineSample& s);
-
-std::string interrupted(const multibody::MachineSample& s) {
-  return "interrupted at " + describe_state(s) + " (a stop was requested; the rows up to here are kept)";
+std::string interrupted(const multibody::MachineSample& s, double gear_ratio) {
+  return "interrupted at " + describe_state(s, gear_ratio) + " (a stop was requested; the rows up to here are kept)";
 }
 
-std::string describe_state(const multibody::MachineSample& s) {
+/// The state in the units of timeseries.csv (tachometer_deg_s at the axis, P_A_psia,
+/// valve_current_mA), so that a stop message reads against the table.
+std::string describe_state(const multibody::MachineSample& s, double gear_ratio) {
   std::ostringstream os;
-  os << "t = " << s.time << " s, tachometer " << s.tachometer << " rad/s, P_A " << s.P_A << " Pa, P_B " << s.P_B
-     << " Pa, valve " << s.valve_current << " A";
+  const double psi = 6894.757293168361;
+  os << "t = " << s.time << " s, tachometer " << s.tachometer / gear_ratio * 180.0 / M_PI << " deg/s at the axis, P_A "
+     << s.P_A / psi << " psia, P_B " << s.P_B / psi << " psia, valve " << 1000.0 * s.valve_current << " mA";
   return os.str();
 }
 
@@ -194,7 +195,7 @@ SimulationResult simulate(const multibody::AxisMachine& machine, const Simulatio
         if (status == CvodeIntegrator::Status::Failed) {
           ode.load(t, y.data());
           res.end_time = t;
-          res.stop_reason = "CVODE failed at " + describe_state(machine.sample(ode.state().getTime(), &ode.state().getY()[0], in)) + ": " +
+          res.stop_reason = "CVODE failed at " + describe_state(machine.sample(ode.state().getTime(), &ode.state().getY()[0], in), machine.parameters().gear_ratio) + ": " +
                             (ode.problem().empty() ? cv.last_error() : ode.problem() + " (" + cv.last_error() + ")");
           goto done;
         }
@@ -204,12 +205,12 @@ SimulationResult simulate(const multibody::AxisMachine& machine, const Simulatio
           if (steps > step_budget(o, t)) {
             ode.load(t, y.data());
             res.end_time = t;
-            res.stop_reason = over_budget(o, steps, machine.sample(t, y.data(), in));
+            res.stop_reason = over_budget(o, steps, machine.sample(t, y.data(), in), machine.parameters().gear_ratio);
             goto done;
           }
           if (stop_requested(o)) {
             res.end_time = t;
-            res.stop_reason = interrupted(machine.sample(t, y.data(), in));
+            res.stop_reason = interrupted(machine.sample(t, y.data(), in), machine.parameters().gear_ratio);
             goto done;
           }
           continue;
@@ -219,7 +220,7 @@ SimulationResult simulate(const multibody::AxisMachine& machine, const Simulatio
         ++res.stats.root_stops;
         if (const long steps = cv.statistics().steps; steps > step_budget(o, t)) {
           res.end_time = t;
-          res.stop_reason = over_budget(o, steps, machine.sample(t, y.data(), in));
+          res.stop_reason = over_budget(o, steps, machine.sample(t, y.data(), in), machine.parameters().gear_ratio);
           goto done;
         }
         const auto& r = cv.roots_found();
@@ -259,12 +260,12 @@ SimulationResult simulate(const multibody::AxisMachine& machine, const Simulatio
       if (on_progress) on_progress(t / o.duration);
       if (const long steps = cv.statistics().steps; steps > step_budget(o, t) && k < n_out) {
         res.end_time = t;
-        res.stop_reason = over_budget(o, steps, machine.sample(t, y.data(), in));
+        res.stop_reason = over_budget(o, steps, machine.sample(t, y.data(), in), machine.parameters().gear_ratio);
         goto done;
       }
       if (stop_requested(o) && k < n_out) {
         res.end_time = t;
-        res.stop_reason = interrupted(machine.sample(t, y.data(), in));
+        res.stop_reason = interrupted(machine.sample(t, y.data(), in), machine.parameters().gear_ratio);
         goto done;
       }
     }
@@ -323,7 +324,7 @@ SimulationResult simulate(const multibody::AxisMachine& machine, const Simulatio
           ts.stepTo(out_time(k));
           const long steps = integ->getNumStepsTaken();
           if (steps > step_budget(o, ts.getTime())) {
-            res.stop_reason = over_budget(o, steps, machine.sample(ts.getState()));
+            res.stop_reason = over_budget(o, steps, machine.sample(ts.getState()), machine.parameters().gear_ratio);
             over = true;
             break;
           }
@@ -335,7 +336,7 @@ SimulationResult simulate(const multibody::AxisMachine& machine, const Simulatio
         on_sample(now);
         if (on_progress) on_progress(ts.getTime() / o.duration);
         if (stop_requested(o) && k < n_out) {
-          res.stop_reason = interrupted(now);
+          res.stop_reason = interrupted(now, machine.parameters().gear_ratio);
           break;
         }
       }
@@ -343,7 +344,7 @@ SimulationResult simulate(const multibody::AxisMachine& machine, const Simulatio
     } catch (const io::WriteError&) {
       throw;  // an output file failed: the caller reports it, not as an integrator failure
     } catch (const std::exception& e) {
-      res.stop_reason = std::string("Simbody integrator failed at ") + describe_state(machine.sample(integ->getState())) + ": " + e.what();
+      res.stop_reason = std::string("Simbody integrator failed at ") + describe_state(machine.sample(integ->getState()), machine.parameters().gear_ratio) + ": " + e.what();
     }
     res.end_time = ts.getTime();
     const SimTK::Vector& Yf = ts.getState().getY();

@@ -515,3 +515,89 @@ TEST(Cli, StepAndLsimOfTheLinearModel) {
   EXPECT_EQ(run("step dsn70m-elevation --dt 1e-9").code, 2);  // 1e10 samples: refused, not allocated
   EXPECT_EQ(run("step dsn70m-elevation --loop open --input axis-rate").code, 2);
 }
+
+namespace {
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+/// The PNG rsvg-convert renders from an SVG: its size in bytes (0 when it fails).
+long rendered_png_size(const std::string& svg) {
+  const std::string png = svg + ".png";
+  if (std::system(("rsvg-convert " + svg + " -o " + png + " 2>/dev/null").c_str()) != 0) return 0;
+  std::ifstream in(png, std::ios::binary | std::ios::ate);
+  return in ? static_cast<long>(in.tellg()) : 0;
+}
+}  // namespace
+
+TEST(CliPlots, EveryPlotTypeRendersWithoutAGnuplotWarning) {
+  // Each plot the tool writes, rendered to PNG by rsvg-convert: a picture of some size
+  // (the smallest measured is 40 kB; 10 kB is a frame with little in it), and gnuplot
+  // said nothing (antservo reports a gnuplot message as "gnuplot warning").
+  const std::string d = tmp_dir() + "/plots";
+  std::system(("mkdir -p " + d).c_str());
+  const std::string scen = std::string(ANTSERVO_SOURCE_DIR) + "/config/scenarios/";
+  struct Case {
+    std::string command;
+    std::vector<std::string> files;
+  };
+  const std::vector<Case> cases = {
+      {"simulate " + scen + "slew-70m-elevation-saturating.yaml --set duration=10 --out " + d + "/sim",
+       {d + "/sim/rates.svg", d + "/sim/errors.svg", d + "/sim/hydraulics.svg", d + "/sim/meshes.svg"}},
+      {"freqresp dsn70m-elevation --loop closed --omega 0.1:300:400 --plot " + d + "/bode.svg", {d + "/bode.svg"}},
+      {"linear dsn70m-elevation --loop closed --plot " + d + "/pz.svg", {d + "/pz.svg"}},
+      {"linearize " + scen + "linearize-70m-elevation-slow-slew.yaml --plot " + d + "/lin-pz.svg --bode " + d + "/lin-bode.svg",
+       {d + "/lin-pz.svg", d + "/lin-bode.svg"}},
+      {"loop dsn70m-elevation --plot " + d + "/loop.svg", {d + "/loop.svg"}},
+      {"step dsn70m-elevation --plot " + d + "/step.svg", {d + "/step.svg"}},
+  };
+  for (const auto& c : cases) {
+    const CliRun r = run(c.command);
+    ASSERT_EQ(r.code, 0) << c.command << "\n" << r.out;
+    EXPECT_FALSE(contains(r.out, "gnuplot warning")) << c.command << "\n" << r.out;
+    EXPECT_FALSE(contains(r.out, "warning:")) << c.command << "\n" << r.out;
+    for (const auto& f : c.files) EXPECT_GT(rendered_png_size(f), 10000) << f;
+  }
+  // the simulate plots draw their limits and keep the legend off the data
+  const std::string hyd = slurp(d + "/sim/hydraulics.svg");
+  EXPECT_TRUE(contains(hyd, "absolute zero")) << "no zero-pressure line";
+  EXPECT_TRUE(contains(hyd, "supply"));
+}
+
+TEST(CliBugs, TheIssue12BugsStayFixed) {
+  // --plot into a missing folder: a clear error, no SVG on stderr
+  const CliRun p = run("freqresp dsn70m-elevation --loop closed --omega 1:10:3 --plot /nonexistent-dir/x.svg");
+  EXPECT_EQ(p.code, 1) << p.out;
+  EXPECT_TRUE(contains(p.out, "/nonexistent-dir/x.svg")) << p.out;
+  EXPECT_FALSE(contains(p.out, "<svg")) << p.out;
+  // validate --quiet: one line per set and the total
+  const CliRun v = run("validate --quiet");
+  ASSERT_EQ(v.code, 0) << v.out;
+  EXPECT_EQ(std::count(v.stdout_text.begin(), v.stdout_text.end(), '\n'), 11) << v.stdout_text;
+  // simulate --set of a model key (as the model commands take it), bare or behind model.
+  const std::string step = std::string(ANTSERVO_SOURCE_DIR) + "/config/scenarios/linear-rate-step-70m-elevation.yaml";
+  const std::string d = tmp_dir();
+  ASSERT_EQ(run("simulate " + step + " --no-plot --out " + d + "/k0").code, 0);
+  const CliRun k1 = run("simulate " + step + " --no-plot --set rate_loop.K_r=1000 --out " + d + "/k1");
+  ASSERT_EQ(k1.code, 0) << k1.out;
+  const CliRun k2 = run("simulate " + step + " --no-plot --set model.rate_loop.K_r=1000 --out " + d + "/k2");
+  ASSERT_EQ(k2.code, 0) << k2.out;
+  const double e0 = YAML::LoadFile(d + "/k0/summary.json")["peak_encoder_error_mdeg"].as<double>();
+  const double e1 = YAML::LoadFile(d + "/k1/summary.json")["peak_encoder_error_mdeg"].as<double>();
+  const double e2 = YAML::LoadFile(d + "/k2/summary.json")["peak_encoder_error_mdeg"].as<double>();
+  EXPECT_GT(e1, 1.5 * e0);  // a softer rate loop lags more (measured 1.859 against 0.988 mdeg)
+  EXPECT_EQ(e1, e2);
+  EXPECT_FALSE(std::ifstream(d + "/k1/rates.svg").good());  // --no-plot
+  // an interrupt's message in the table's units: SIGINT after 1 s of a long run
+  const std::string gust = std::string(ANTSERVO_SOURCE_DIR) + "/config/scenarios/slew-70m-elevation-saturating.yaml";
+  const std::string log = d + "/interrupt.txt";
+  const int rc = std::system(("timeout -s INT 1 " + std::string(ANTSERVO_EXE) + " simulate " + gust +
+                              " --no-plot --set duration=100000 --set output_interval=10 --out " + d + "/int > " + log + " 2>&1")
+                                 .c_str());
+  EXPECT_NE(rc, 0);
+  CliRun b{1, slurp(log), ""};
+  EXPECT_TRUE(contains(b.out, "interrupted at t = ")) << b.out;
+  EXPECT_TRUE(contains(b.out, "deg/s at the axis")) << b.out;
+  EXPECT_TRUE(contains(b.out, "psia")) << b.out;
+  EXPECT_TRUE(contains(b.out, " mA")) << b.out;
+}
