@@ -23,12 +23,12 @@ if command -v octave > /dev/null; then
   "$exe" linear dsn70m-elevation --format octave > "$tmp/model.m"
   cat > "$tmp/run.m" <<'M'
 pkg load control
-run('model.m');
+model
 w = logspace(-2, 3, 100000);
 tic; H = freqresp(closed_loop.sys, w); t = toc;
 printf('%.4f\n', t);
 M
-  oct=$(cd "$tmp" && octave --quiet --no-gui run.m | tail -1)
+  oct=$(cd "$tmp" && octave --quiet --no-gui run.m 2>/dev/null | grep -E "^[0-9.]+$" | tail -1)
   printf 'Octave control freqresp, same model and grid: %.4f s (antservo %.0fx faster)\n' "$oct" "$(python3 -c "print($oct / $whole)")"
   rm -rf "$tmp"
 else
