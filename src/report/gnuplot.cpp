@@ -197,7 +197,7 @@ void write_timeseries_plot(const std::string& path, const std::string& title, co
 
 void write_bode_plot(const std::string& path, const std::string& title, const std::vector<BodeSeries>& series) {
   std::ostringstream s;
-  s << terminal_for(path, 900, 700) << "\nset output " << quote(path) << "\n";
+  s << terminal_for(path, 1150, 700) << "\nset output " << quote(path) << "\n";
   for (std::size_t k = 0; k < series.size(); ++k) {
     s << "$d" << k << " << EOD\n";
     const auto& b = series[k];
@@ -205,20 +205,25 @@ void write_bode_plot(const std::string& path, const std::string& title, const st
     s << "EOD\n";
   }
   s << "set multiplot layout 2,1 title " << quote(title) << "\n"
-    << "set logscale x\nset grid xtics mxtics ytics\nset key top right opaque box\nset format x '10^{%T}'\n"
+    << "set logscale x\nset grid xtics mxtics ytics\nset format x '10^{%T}'\n"
+    // the legend right of the plot area, never over the resonances
+    << "set key outside right top vertical Left reverse box\nset rmargin 34\n"
     << "set ylabel 'amplitude, dB'\nset lmargin 12\nunset xlabel\n";
   if (!series.empty() && series.front().omega.size() >= 2)
     s << "set xrange [" << series.front().omega.front() << ":" << series.front().omega.back() << "]\n";
   auto plot = [&](int column) {
     s << "plot ";
     for (std::size_t k = 0; k < series.size(); ++k)
-      s << (k ? ", " : "") << "$d" << k << " using 1:" << column << " with lines lw " << (series[k].dashed ? "2.5 dt 2" : "1.5")
+      // a reference dashed; otherwise a dash type per series, so that identical traces
+      // (encoder under autocollimator) stay apart
+      s << (k ? ", " : "") << "$d" << k << " using 1:" << column << " with lines lw "
+        << (series[k].dashed ? std::string("2.5 dt 2") : "1.5 dt " + std::to_string(k % 5 == 1 ? 4 : k % 5 + 1))
         << " lc rgb '" << kColors[static_cast<std::size_t>(series[k].color > 0 ? series[k].color - 1 : static_cast<int>(k)) % kColors.size()]
         << "' title " << quote(series[k].name);
     s << "\n";
   };
   plot(2);
-  s << "set ylabel 'phase, deg'\nset xlabel 'frequency, rad/s'\nset key off\n";
+  s << "set ylabel 'phase, deg'\nset xlabel 'frequency, rad/s'\nset key off\nset rmargin 34\n";
   plot(3);
   s << "unset multiplot\nset output\n";
 
@@ -239,7 +244,9 @@ void write_pole_zero_map(const std::string& path, const std::string& title, cons
     for (const auto& r : series[k].roots) {
       const double w = std::abs(r);
       if (w > 1e-9 && r.imag() >= 0.0) {
-        s << -r.real() / w << ' ' << w << '\n';
+        // damping ratio on a log axis (the structure's modes sit at 1e-3 to 1e-2); an
+        // undamped or unstable root is drawn at the axis' floor, 1e-5
+        s << std::max(-r.real() / w, 1e-5) << ' ' << w << '\n';
         any = any_polar = true;
       }
     }
@@ -257,8 +264,9 @@ void write_pole_zero_map(const std::string& path, const std::string& title, cons
     << "set grid\nunset key\nset xlabel 'real part, 1/s'\nset ylabel 'imaginary part, rad/s'\n"
     << "set xzeroaxis lt -1\nset yzeroaxis lt -1\nset size 0.5,0.74\nset origin 0,0.2\n";
   plot("$s");
-  s << "set xlabel 'damping ratio -Re(s)/|s|'\nset ylabel 'natural frequency |s|, rad/s'\nset logscale y\n"
-    << "set xrange [-0.05:1.05]\nset key at screen 0.5,0.02 center bottom box\nset size 0.5,0.74\nset origin 0.5,0.2\n";
+  s << "set xlabel 'damping ratio -Re(s)/|s| (log; 1e-5: undamped or unstable)'\nset ylabel 'natural frequency |s|, rad/s'\nset logscale y\n"
+    << "set logscale x\nset xrange [5e-6:1.5]\nunset xzeroaxis\nunset yzeroaxis\n"
+    << "set key at screen 0.5,0.02 center bottom box\nset size 0.5,0.74\nset origin 0.5,0.2\n";
   if (any_polar) plot("$w");
   else s << "plot NaN notitle\n";
   s << "unset multiplot\nset output\n";
