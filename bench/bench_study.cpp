@@ -4,7 +4,7 @@
 // per second, the speed-up (goal >= 1.8x on two cores) and the wall time of the
 // two-job run (goal <= 2 min for 1000 cases), and the peak resident memory after
 // each run (flat in the number of cases: rows are flushed as they complete).
-// Usage: bench_study [CASES]   (default 1000; the README quotes the measured figures)
+// Usage: bench_study [CASES]   (default 1000; docs/benchmarks.md quotes the measured figures)
 #include <sys/resource.h>
 
 #include <chrono>

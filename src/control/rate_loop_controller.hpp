@@ -1,7 +1,7 @@
 #pragma once
 // The tachometer rate loop of one axis as a plain class (no Simbody; the position
 // loop ahead of it is control/position_loop.hpp): the rate loop of Hill (1987),
-// docs in shared/spec/linear-model.md (README "Nonlinear machine"). The machine
+// docs in docs/linear-model.md (docs/nonlinear-machine.md). The machine
 // (multibody/axis_machine.cpp) feeds it the measured signals and integrates its states.
 namespace antservo::control {
 

@@ -1,7 +1,7 @@
 #pragma once
 // Gear-mesh backlash and countertorque preload, as plain functions (no Simbody).
 // Each of the four reducers meets the bullgear through an output mesh of
-// stiffness K_G/4 with a total clearance beta (shared/spec/nonlinear-model.md).
+// stiffness K_G/4 with a total clearance beta (docs/nonlinear-model.md).
 
 namespace antservo::drivetrain {
 

@@ -5,7 +5,7 @@
 // limit, the hydraulic motor. All SI: pressure Pa, flow m^3/s, displacement
 // m^3/rad (all four motors together, referred to the motor shaft), torque N m.
 // Pressures are absolute (PhysicalDrive holds the design's gauge values + 1 atm).
-// The physics is that of shared/spec/nonlinear-model.md; the linear model of
+// The physics is that of docs/nonlinear-model.md; the linear model of
 // Hill (1987) is its linearization (see calibration.hpp).
 
 namespace antservo::hydraulics {

@@ -1,6 +1,6 @@
 #pragma once
 // The control-axis state model of R. E. Hill, JPL TDA Progress Report 42-91 (1987),
-// restated in shared/spec/linear-model.md. States (1-based, elevation, n = 2N+9):
+// restated in docs/linear-model.md. States (1-based, elevation, n = 2N+9):
 //   x1, x2        bullgear rate and acceleration (inertial)
 //   x3            motor rate relative to its housing (tachometer)
 //   x4            hydraulic torque / J_m = P V / J_m

@@ -1,5 +1,5 @@
 #pragma once
-// The nonlinear machine of one antenna axis (shared/spec/nonlinear-model.md), in
+// The nonlinear machine of one antenna axis (docs/nonlinear-model.md), in
 // Simbody, everything referred to the motor shaft as in the linear model:
 //   bodies: one MobilizedBody::Pin about the common axis for the bullgear J_B, each
 //     modal inertia J_i, the alidade J_A1, J_A2 (elevation) and four gear reducers

@@ -130,8 +130,8 @@ TEST(Cli, FreqrespCsvJsonAndPlot) {
   EXPECT_EQ(lines, 51);
   // Closed rate loop at 0.01 rad/s, against a dense complex solve C (jwI - F)^-1 G of
   // the library's matrices (an independent method; a direct solve in double strays by up
-  // to 4e-12 relative, README "Frequency response", which is 3.5e-11 dB). At DC
-  // the type-0 loop passes L/(1+L) = 0.976 of 1/B(0) = 81/7.1 (README): the DC gain
+  // to 4e-12 relative, docs/models.md "How it computes", which is 3.5e-11 dB). At DC
+  // the type-0 loop passes L/(1+L) = 0.976 of 1/B(0) = 81/7.1 (docs/linear-model.md, "Input scaling"): the DC gain
   // times B(0) is checked against that figure to its printed 3 digits.
   const CliRun j = run("freqresp dsn70m-elevation --loop closed --omega 0.01:1000:20 --format json");
   ASSERT_EQ(j.code, 0);

@@ -118,7 +118,7 @@ TEST(Calibration, TheValvesShareOfDIsADriveKey) {
   DriveDesign lit;
   lit.valve_damping_share = 1.0;
   EXPECT_NEAR(calibrate(m.J_m, m.omega_m, m.D_over_C, lit).calibration_rate / 28700.0 * 180.0 / M_PI, 0.0269, 1e-4);
-  // The default split: 15 % valve at the sidereal rate of 2 motor rad/s (README).
+  // The default split: 15 % valve at the sidereal rate of 2 motor rad/s (docs/nonlinear-machine.md).
   const PhysicalDrive def = calibrate(m.J_m, m.omega_m, m.D_over_C, DriveDesign{});
   EXPECT_EQ(def.calibration_rate, 2.0);
   EXPECT_NEAR(linearize(def, 2.0).valve_slope / linearize(def, 2.0).D, 0.148, 1e-3);

@@ -66,7 +66,7 @@ TEST(ModelLoader, BuiltinModelsLoadWithUnitsConverted) {
   EXPECT_DOUBLE_EQ(m.structural_damping, 0.0);
   for (const auto& name : builtin_model_names()) EXPECT_TRUE(load_model(name).is_valid()) << name;
   // The report's kg-m^2 column uses about 1.3563 kg m^2 per ft-lb-s^2 (0.6640 -> 0.9006),
-  // 3.5e-4 above the exact factor used here; see README "Units".
+  // 3.5e-4 above the exact factor used here; see docs/models.md "Units".
   // The loader converts with the exact factor, so it is 3.5e-4 below the report's
   // printed kg-m^2 (this fails if the loader took the report's factor, or none).
   const double J_m = parse_model(builtin("dsn64m-azimuth"), "x").J_m;

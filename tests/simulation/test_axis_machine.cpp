@@ -465,7 +465,7 @@ TEST(AxisMachine, LinearizationReproducesTheAnalyticPolesAndNamesTheExtraModes) 
     // bullgear alone, whose pin has inertia J_B (M is diagonal: pins to ground), so
     // df/dw is 1/J_B on its rate and zero elsewhere, but for the external-work
     // accumulator, whose rate w u_B grows by u_B: in the steady slew of 0.5 motor rad/s
-    // the type-0 loop runs at 0.976 of that (README), to the 3 digits of that figure.
+    // the type-0 loop runs at 0.976 of that (docs/linear-model.md, "Input scaling"), to the 3 digits of that figure.
     // (The input is linear: the other entries agree to rounding, below 1e-12 of 1/J_B.)
     const multibody::AxisMachine probe(params, {});
     const auto& st = probe.state_table();

@@ -85,7 +85,7 @@ TEST(PiPositionLoop, TypeTwoAtConstantRate) {
   // A slow slew (0.01 deg/s, well inside the drive's linear range) through the loop
   // with feed-forward of the command rate: the type-0 rate loop delivers 0.976 of
   // the rate it is asked, so the P loop lags by (1 - 0.976) x 0.01 deg/s / kp =
-  // 0.24 mdeg (a hand figure from the README's DC gain); the PI loop's error goes to
+  // 0.24 mdeg (a hand figure from the DC gain of docs/linear-model.md); the PI loop's error goes to
   // zero at constant rate.
   auto slew = [&](const std::string& gains) {
     return run_text("pi-rate", std::string("name: pi-rate\n") + kHeader + loop(gains) +

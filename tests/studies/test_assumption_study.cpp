@@ -55,7 +55,7 @@ TEST(AssumptionStudy, EachSwitchMovesThePolesByWhatItsPhysicsSays) {
   EXPECT_NEAR(std::abs(by["damping"].most_shifted_to.imag()), std::abs(by["damping"].most_shifted_pole.imag()),
               0.01 * std::abs(by["damping"].most_shifted_pole.imag()));  // damped, not detuned
   EXPECT_GT(worst_response(by["damping"]), 0.1);
-  // Leakage carries 85 % of D (README, calibration): without it the drive's damping
+  // Leakage carries 85 % of D (docs/nonlinear-machine.md, calibration): without it the drive's damping
   // collapses and the dominant poles move by percents.
   EXPECT_GT(by["machine.leakage"].largest_pole_shift, 1e-2);
   // A 50 Hz valve (314 rad/s) beside the loop's fast real pole at -37.7: a large move.
