@@ -240,10 +240,10 @@ int run_simulate(int argc, char** argv) {
     report::write_timeseries_plots(
         csv_path,
         {{dir + "/rates.svg", title,
-          {{"rate, axis deg/s", {{col("rate_command_deg_s"), "command"}, {col("tachometer_deg_s"), "tachometer"}, {col("encoder_rate_deg_s"), "encoder"}}}},
+          {{"rate, axis deg/s", {{col("rate_command_deg_s"), "command"}, {col("tachometer_deg_s"), "tachometer"}, {col("encoder_rate_deg_s"), "encoder"}}, {}}},
           {}},
          {dir + "/errors.svg", title,
-          {{"position error, mdeg", {{col("encoder_error_mdeg"), "encoder"}, {col("autocollimator_error_mdeg"), "autocollimator"}}}},
+          {{"position error, mdeg", {{col("encoder_error_mdeg"), "encoder"}, {col("autocollimator_error_mdeg"), "autocollimator"}}, {}}},
           {}},
          {dir + "/hydraulics.svg", title,
           {{"pressure, psia", {{col("P_A_psia"), "P_A"}, {col("P_B_psia"), "P_B"}}, pressure_limits},
@@ -255,7 +255,7 @@ int run_simulate(int argc, char** argv) {
              {col("mesh4_deflection_mrad"), "mesh 4"}},
             mesh_limits},
            {"mesh torque, N-m",
-            {{col("mesh1_torque_Nm"), "mesh 1"}, {col("mesh2_torque_Nm"), "mesh 2"}, {col("mesh3_torque_Nm"), "mesh 3"}, {col("mesh4_torque_Nm"), "mesh 4"}}}},
+            {{col("mesh1_torque_Nm"), "mesh 1"}, {col("mesh2_torque_Nm"), "mesh 2"}, {col("mesh3_torque_Nm"), "mesh 3"}, {col("mesh4_torque_Nm"), "mesh 4"}}, {}}},
           {}}});
   } catch (const report::PlotError& e) {
     std::cerr << "antservo simulate: " << e.what() << "\n";

@@ -38,7 +38,7 @@ const char* const kStepHelp =
     "                 close to 1, as antservo linearize and the position loop use it)\n"
     "  --loop open    u = Q/V, the valve's no-load flow over the motor displacement\n"
     "step metrics per output (as MATLAB stepinfo): final value (the DC gain times A), rise\n"
-    "time 10-90 %, settling time to 2 %, overshoot and undershoot (%), peak and its time.\n"
+    "time 10-90 %%, settling time to 2 %%, overshoot and undershoot (%%), peak and its time.\n"
     "Formats (standard output): table (default: the metrics), json (the metrics and the\n"
     "series), csv (time_s, input_rad_s, tachometer_rad_s, encoder_rad_s, autocollimator_rad_s).\n\n"
     "options:\n"
