@@ -225,6 +225,36 @@ int run_simulate(int argc, char** argv) {
   }
   int rc = res.completed ? kExitOk : kExitFailure;
   const bool plots = args.flags.count("--no-plot") == 0;
+  // Events for the plots, from the table: valve saturation entries and mesh openings
+  // (a mesh's deflection inside its clearance band).
+  std::vector<report::EventMark> events;
+  if (plots) {
+    std::ifstream in(csv_path);
+    std::string line;
+    std::getline(in, line);
+    const int sat = simulation::timeseries_column("valve_saturated");
+    int mesh[4];
+    for (int k = 0; k < 4; ++k) mesh[k] = simulation::timeseries_column("mesh" + std::to_string(k + 1) + "_deflection_mrad");
+    const double half_mrad = sc.machine.backlash ? 500.0 * sc.machine.clearance : 0.0;
+    bool was_sat = false, was_open[4] = {false, false, false, false}, first = true;
+    while (std::getline(in, line) && events.size() < 200) {
+      std::vector<double> cells;
+      std::stringstream ls(line);
+      for (std::string c; std::getline(ls, c, ',');) cells.push_back(std::strtod(c.c_str(), nullptr));
+      if (cells.empty()) continue;
+      auto at = [&](int col) { return col >= 1 && static_cast<std::size_t>(col) <= cells.size() ? cells[col - 1] : 0.0; };
+      const bool s_now = at(sat) > 0.5;
+      if (s_now && !was_sat && !first) events.push_back({cells[0], 0});
+      was_sat = s_now;
+      for (int k = 0; k < 4; ++k) {
+        const bool open = half_mrad > 0.0 && std::abs(at(mesh[k])) < half_mrad;
+        if (open && !was_open[k] && !first) events.push_back({cells[0], 1});
+        was_open[k] = open;
+      }
+      first = false;
+    }
+  }
+  const std::vector<std::string> event_kinds = {"valve saturates", "a mesh opens"};
   if (plots) try {
     // Rendered from the CSV after the run, all four in one gnuplot process, so that the
     // run's wall time is the integrator's.
@@ -241,14 +271,14 @@ int run_simulate(int argc, char** argv) {
         csv_path,
         {{dir + "/rates.svg", title,
           {{"rate, axis deg/s", {{col("rate_command_deg_s"), "command"}, {col("tachometer_deg_s"), "tachometer"}, {col("encoder_rate_deg_s"), "encoder"}}, {}}},
-          {}},
+          {}, events, event_kinds},
          {dir + "/errors.svg", title,
           {{"position error, mdeg", {{col("encoder_error_mdeg"), "encoder"}, {col("autocollimator_error_mdeg"), "autocollimator"}}, {}}},
-          {}},
+          {}, events, event_kinds},
          {dir + "/hydraulics.svg", title,
           {{"pressure, psia", {{col("P_A_psia"), "P_A"}, {col("P_B_psia"), "P_B"}}, pressure_limits},
            {"valve current, mA", {{col("valve_current_mA"), "current"}}, {{sum.valve_current_limit_mA, "rated"}, {-sum.valve_current_limit_mA, "-rated"}}}},
-          {}},
+          {}, events, event_kinds},
          {dir + "/meshes.svg", title,
           {{"mesh deflection, motor mrad",
             {{col("mesh1_deflection_mrad"), "mesh 1"}, {col("mesh2_deflection_mrad"), "mesh 2"}, {col("mesh3_deflection_mrad"), "mesh 3"},
@@ -256,7 +286,7 @@ int run_simulate(int argc, char** argv) {
             mesh_limits},
            {"mesh torque, N-m",
             {{col("mesh1_torque_Nm"), "mesh 1"}, {col("mesh2_torque_Nm"), "mesh 2"}, {col("mesh3_torque_Nm"), "mesh 3"}, {col("mesh4_torque_Nm"), "mesh 4"}}, {}}},
-          {}}});
+          {}, events, event_kinds}});
   } catch (const report::PlotError& e) {
     std::cerr << "antservo simulate: " << e.what() << "\n";
     rc = rc == kExitOk ? kExitFailure : rc;

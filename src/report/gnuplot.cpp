@@ -148,6 +148,10 @@ std::string timeseries_script(const TimeseriesPlot& p, const std::string& csv) {
     << "set key outside right top vertical Left reverse\nset lmargin 12\nset rmargin 30\n"
     << (x.log ? "set logscale x\n" : "unset logscale x\n");
   if (x.from < x.to) s << "set xrange [" << x.from << ":" << x.to << "]\n";
+  static const char* const kEventColours[] = {"#e08000", "#707070", "#1060c0", "#a00060"};
+  for (std::size_t e = 0; e < p.events.size() && e < 40; ++e)
+    s << "set arrow from " << p.events[e].x << ", graph 0 to " << p.events[e].x << ", graph 1 nohead lw 1 dt 3 lc rgb '"
+      << kEventColours[static_cast<std::size_t>(p.events[e].kind) % 4] << "'\n";
   s << "set multiplot layout " << panels.size() << ",1 title " << quote(p.title) << "\n";
   for (std::size_t i = 0; i < panels.size(); ++i) {
     // A column with no finite value (e.g. no backlash opening in any run) is drawn
@@ -173,6 +177,12 @@ std::string timeseries_script(const TimeseriesPlot& p, const std::string& csv) {
     }
     for (const auto& l : panels[i].limits)
       s << ", " << l.value << " with lines lw 1 lc rgb 'black' dt 3 title " << quote(l.label);
+    if (i == 0)  // the event kinds' legend entries, once
+      for (std::size_t k = 0; k < p.event_kinds.size(); ++k) {
+        bool used = false;
+        for (const auto& e : p.events) used = used || e.kind == static_cast<int>(k);
+        if (used) s << ", NaN with lines lw 1 dt 3 lc rgb '" << kEventColours[k % 4] << "' title " << quote(p.event_kinds[k]);
+      }
     s << "\n";
   }
   s << "unset multiplot\nset output\n";
@@ -192,7 +202,7 @@ void write_timeseries_plots(const std::string& csv, const std::vector<Timeseries
 
 void write_timeseries_plot(const std::string& path, const std::string& title, const std::string& csv,
                            const std::vector<Panel>& panels, const ColumnAxis& x) {
-  write_timeseries_plots(csv, {TimeseriesPlot{path, title, panels, x}});
+  write_timeseries_plots(csv, {TimeseriesPlot{path, title, panels, x, {}, {}}});
 }
 
 void write_bode_plot(const std::string& path, const std::string& title, const std::vector<BodeSeries>& series) {

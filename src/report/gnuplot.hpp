@@ -56,11 +56,20 @@ struct ColumnAxis {
 void write_timeseries_plot(const std::string& path, const std::string& title, const std::string& csv,
                            const std::vector<Panel>& panels, const ColumnAxis& x = {});
 
+/// An event on the x axis (a saturation entry, a mesh opening): a dotted vertical
+/// line through every panel, coloured by kind, with one legend entry per kind.
+struct EventMark {
+  double x = 0.0;
+  int kind = 0;  ///< index into TimeseriesPlot::event_kinds
+};
+
 /// Several such plots of one CSV file, all rendered by one gnuplot process.
 struct TimeseriesPlot {
   std::string path, title;
   std::vector<Panel> panels;
   ColumnAxis x;
+  std::vector<EventMark> events;          ///< at most 40 are drawn (the first ones)
+  std::vector<std::string> event_kinds;   ///< legend text per kind
 };
 void write_timeseries_plots(const std::string& csv, const std::vector<TimeseriesPlot>& plots);
 

@@ -562,6 +562,8 @@ TEST(CliPlots, EveryPlotTypeRendersWithoutAGnuplotWarning) {
   const std::string hyd = slurp(d + "/sim/hydraulics.svg");
   EXPECT_TRUE(contains(hyd, "absolute zero")) << "no zero-pressure line";
   EXPECT_TRUE(contains(hyd, "supply"));
+  // events marked: the slew saturates the valve at about 2 s
+  EXPECT_TRUE(contains(slurp(d + "/sim/rates.svg"), "valve saturates"));
 }
 
 TEST(CliBugs, TheIssue12BugsStayFixed) {
