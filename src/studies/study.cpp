@@ -23,6 +23,7 @@
 #include "report/json_writer.hpp"
 #include "simulation/output_table.hpp"
 #include "simulation/run_summary.hpp"
+#include "simulation/drive_figures.hpp"
 #include "simulation/scenario.hpp"
 #include "simulation/simulate.hpp"
 #include "studies/envelope.hpp"
@@ -117,6 +118,24 @@ std::vector<std::string> grid_values(const input::Document& doc, const YAML::Nod
     return out;
   }
   doc.fail(path, n, "expected a list of values or {from, to, count, spacing}");
+}
+
+/// summary.json's "drive" and "position_loop" settings of a scenario, by column name.
+std::vector<std::pair<std::string, double>> settings(const simulation::Scenario& sc) {
+  std::vector<std::pair<std::string, double>> out;
+  const multibody::MachineParameters p = simulation::machine_parameters(sc);
+  for (const auto& f : simulation::drive_figures(sc.drive, p)) out.push_back({"drive." + f.key, f.value});
+  for (const auto& f : simulation::position_loop_figures(p)) out.push_back({"position_loop." + f.key, f.value});
+  return out;
+}
+std::vector<std::string> setting_names(const simulation::Scenario& sc) {
+  std::vector<std::string> n;
+  try {
+    for (const auto& [k, v] : settings(sc)) n.push_back(k);
+  } catch (const std::exception&) {
+    // a drive that does not calibrate: its cases fail with the reason, no setting columns
+  }
+  return n;
 }
 
 std::vector<input::Override> case_overrides(const StudySpec& spec, std::size_t k) {
@@ -236,7 +255,8 @@ StudySpec parse_study(const std::string& text, const std::string& path, const st
   }
   s.base = study_overrides(doc, overrides);
   // The first case must load: a misspelt key or a bad value fails here, before any run.
-  simulation::load_scenario(s.scenario, case_overrides(s, 0));
+  const simulation::Scenario first = simulation::load_scenario(s.scenario, case_overrides(s, 0));
+  s.setting_columns = setting_names(first);
   return s;
 }
 
@@ -247,6 +267,7 @@ std::vector<std::string> results_header(const StudySpec& spec) {
   h.push_back("reason");
   h.push_back("end_time_s");
   for (const auto& f : simulation::summary_fields()) h.push_back(f.name);
+  for (const auto& n : spec.setting_columns) h.push_back(n);
   for (const char* n : kStatColumns) h.push_back(n);
   h.push_back("wall_time_s");
   return h;
@@ -281,7 +302,7 @@ namespace {
 std::string run_case(const StudySpec& spec, std::size_t k, const std::atomic<bool>* stop, bool* completed) {
   std::vector<std::string> row = {std::to_string(k)};
   for (const auto& v : spec.cases[k]) row.push_back(v);
-  const std::size_t n_scalars = 1 + simulation::summary_fields().size() + std::size(kStatColumns);
+  const std::size_t n_scalars = 1 + simulation::summary_fields().size() + spec.setting_columns.size() + std::size(kStatColumns);
   try {
     const simulation::Scenario sc = simulation::load_scenario(spec.scenario, case_overrides(spec, k));
     const multibody::MachineParameters params = simulation::machine_parameters(sc);
@@ -308,6 +329,16 @@ std::string run_case(const StudySpec& spec, std::size_t k, const std::atomic<boo
       else if (f.kind == simulation::SummaryField::Kind::Integer || f.kind == simulation::SummaryField::Kind::Boolean)
         row.push_back(std::to_string(static_cast<long>(*v)));
       else row.push_back(report::JsonWriter::number(*v));
+    }
+    {
+      // the settings by name (a case whose varied key removes one leaves it empty)
+      const auto set = settings(sc);
+      for (const auto& name : spec.setting_columns) {
+        std::string cell;
+        for (const auto& [k, v] : set)
+          if (k == name) cell = report::JsonWriter::number(v);
+        row.push_back(cell);
+      }
     }
     for (long v : {res.stats.steps, res.stats.rhs_evaluations, res.stats.jacobian_evaluations, res.stats.error_test_failures,
                    res.stats.nonlinear_iterations, res.stats.nonlinear_failures, res.stats.root_stops})

@@ -34,6 +34,10 @@ struct StudySpec {
   std::vector<std::string> keys;                 ///< the varied keys, in column order
   std::vector<std::vector<std::string>> cases;   ///< per case, one YAML scalar per key
   std::vector<input::Override> base;             ///< the study's `set:` and the command line's --set
+  /// The settings of summary.json's "drive" and "position_loop" blocks as columns
+  /// ("drive.supply_pressure_psig", "position_loop.kp_1_s", ...): their values, from
+  /// the first case's scenario (the sources stay in summary.json and --describe).
+  std::vector<std::string> setting_columns;
 };
 
 /// A study file's `scenario` key, resolved against the study file's folder.
@@ -65,7 +69,8 @@ struct StudyOutcome {
 };
 
 /// The results table's header: case, the keys, completed, reason, then every scalar
-/// of a run's summary (dotted names as in summary.json), wall-clock columns last.
+/// of a run's summary (dotted names as in summary.json), the drive and position-loop
+/// settings (setting_columns), the integrator's counts, wall-clock columns last.
 std::vector<std::string> results_header(const StudySpec& spec);
 
 /// Runs the cases of the shard and writes OUT/results.csv (rows in case order, each

@@ -364,6 +364,9 @@ TEST(Cli, SweepOfTheCountertorquePressureOpensTheBacklashWhenThePreloadSays) {
   const auto col = [&](const char* n) { return std::find(names.begin(), names.end(), n) - names.begin(); };
   const auto first_col = col("first_backlash_opening_s");
   ASSERT_LT(first_col, static_cast<long>(names.size()));
+  // summary.json's drive settings are columns too, each case's own
+  const auto pct_col = col("drive.countertorque_pressure_psid");
+  ASSERT_LT(pct_col, static_cast<long>(names.size()));
   int rows = 0;
   const double V_ct = 7.5e-6;  // a drive motor's V/4
   while (std::getline(in, line)) {
@@ -374,6 +377,7 @@ TEST(Cli, SweepOfTheCountertorquePressureOpensTheBacklashWhenThePreloadSays) {
     const double p = std::stod(cells[1]), first = std::stod(cells[first_col]);
     EXPECT_EQ(cells[2], "1");
     EXPECT_NEAR(p, 200.0 + 100.0 * rows, 1e-9);
+    EXPECT_NEAR(std::stod(cells[pct_col]), p, 1e-9 * p);  // psi to Pa and back: measured 1.2e-16 relative
     // The hand formula leaves out the regulator's droop at rest, about C_L tau / (2 C_c)
     // of P_ct whatever P_ct: measured 0.42 % to 0.48 % early.
     EXPECT_NEAR(first, 1.0 + 4.0 * p * 6894.757293168361 * V_ct * 28700.0 / 1.5e5, 0.006 * first) << "P_ct " << p;
