@@ -115,7 +115,7 @@ StateSpace build_open_loop(const LumpedAxis& ax) {
     nm(L.alidade2 + 1, "alidade J_A2 acceleration");
   }
   nm(L.gear, "reducer extension theta_M - theta_B");
-  ss.input_name = "u = Q/V";
+  ss.input_name = "u = Q/V, valve no-load flow over motor displacement (motor rad/s)";
   return ss;
 }
 
@@ -148,7 +148,7 @@ StateSpace build_closed_loop(const LumpedAxis& ax) {
   ss.state_names = open.state_names;
   ss.state_names.push_back("x" + std::to_string(M + 1) + " feedback lead/lag state");
   ss.state_names.push_back("x" + std::to_string(M1 + 1) + " forward lag/lead state");
-  ss.input_name = "r = rate command";
+  ss.input_name = "r = rate command in tachometer units (motor rad/s), before the forward network";
   return ss;
 }
 

@@ -103,7 +103,7 @@ TEST(Cli, LinearTableCsvOctave) {
   EXPECT_TRUE(contains(o.stdout_text, "closed_loop.F = ["));
   EXPECT_TRUE(contains(o.stdout_text, "open_loop.zeros.tachometer = ["));
   // names, a zpk for every output, a guard MATLAB and Octave both answer, the input scaling
-  for (const char* k : {"closed_loop.StateName = {'x1 bullgear rate'", "closed_loop.InputName = {'r = rate command'}",
+  for (const char* k : {"closed_loop.StateName = {'x1 bullgear rate'", "closed_loop.InputName = {'r = rate command in tachometer units (motor rad/s), before the forward network'}",
                         "closed_loop.OutputName = {'tachometer', 'encoder', 'autocollimator'}", "closed_loop.zpk_tachometer = zpk(",
                         "closed_loop.zpk_encoder = zpk(", "closed_loop.zpk_autocollimator = zpk(", "open_loop.zpk_encoder = zpk(",
                         "if any(exist('ss') == [2 5 8]) || ~isempty(which('ss'))", "closed_loop.input_scale_B0 = ",
