@@ -228,4 +228,50 @@ std::vector<double> unwrapped_phase_deg(const LoopTransfer& L, const std::vector
   return out;
 }
 
+std::vector<std::vector<std::complex<double>>> root_locus(const LoopTransfer& L, const std::vector<double>& gains) {
+  std::vector<std::vector<std::complex<double>>> out;
+  for (double g : gains) {
+    const Eigen::EigenSolver<Eigen::MatrixXd> es(L.A - g * L.B * L.C, false);
+    std::vector<std::complex<double>> p(es.eigenvalues().data(), es.eigenvalues().data() + es.eigenvalues().size());
+    std::sort(p.begin(), p.end(), [](auto a, auto b) { return std::abs(a) < std::abs(b) || (std::abs(a) == std::abs(b) && a.imag() > b.imag()); });
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+namespace {
+/// The largest real part of the closed loop at gain g, and the imaginary part of
+/// that pole; a real part within 1e-10 of the largest |lambda| counts as zero.
+std::pair<double, double> rightmost(const LoopTransfer& L, double g) {
+  const Eigen::EigenSolver<Eigen::MatrixXd> es(L.A - g * L.B * L.C, false);
+  double re = -1e300, im = 0.0, scale = 0.0;
+  for (Eigen::Index i = 0; i < es.eigenvalues().size(); ++i) {
+    const auto e = es.eigenvalues()[i];
+    scale = std::max(scale, std::abs(e));
+    if (e.real() > re) re = e.real(), im = std::abs(e.imag());
+  }
+  return {std::abs(re) <= 1e-10 * scale ? 0.0 : re, im};
+}
+}  // namespace
+
+std::vector<StabilityBoundary> stability_boundaries(const LoopTransfer& L, double g_lo, double g_hi, int count) {
+  std::vector<StabilityBoundary> out;
+  const std::vector<double> g = log_space(g_lo, g_hi, std::max(count, 2));
+  double prev = rightmost(L, g[0]).first;
+  for (std::size_t i = 1; i < g.size(); ++i) {
+    const double now = rightmost(L, g[i]).first;
+    if ((prev > 0.0) != (now > 0.0)) {
+      double a = g[i - 1], b = g[i];
+      const bool up = now > 0.0;
+      for (int it = 0; it < 200 && b - a > 1e-10 * b; ++it) {
+        const double c = std::sqrt(a * b);
+        ((rightmost(L, c).first > 0.0) == up ? b : a) = c;
+      }
+      out.push_back({std::sqrt(a * b), rightmost(L, b).second, up});
+    }
+    prev = now;
+  }
+  return out;
+}
+
 }  // namespace antservo::analysis

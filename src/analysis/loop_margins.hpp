@@ -85,6 +85,20 @@ struct LoopMargins {
 /// log|L| and of Im L (with Re L < 0) refined by bisection.
 LoopMargins loop_margins(const LoopTransfer& L, double omega_min = 0.0, double omega_max = 0.0);
 
+/// The root locus of the loop over a gain factor g on L (g = 1: the model as given;
+/// on the valve loop g scales K_r): the closed-loop poles, eigenvalues of A - g B C,
+/// at each g.
+std::vector<std::vector<std::complex<double>>> root_locus(const LoopTransfer& L, const std::vector<double>& gains);
+/// The gain factors in [g_lo, g_hi] where the closed loop's largest real part changes
+/// sign (stability boundaries), each located by bisection to 1e-10 relative, with the
+/// imaginary part of the crossing pole (rad/s), from a scan of `count` log-spaced
+/// factors.
+struct StabilityBoundary {
+  double gain = 0.0, frequency_rad_s = 0.0;
+  bool becomes_unstable = true;  ///< stable below, unstable above
+};
+std::vector<StabilityBoundary> stability_boundaries(const LoopTransfer& L, double g_lo, double g_hi, int count = 400);
+
 /// `count` log-spaced frequencies over [from, to], rad/s, and 80 more around every
 /// lightly damped pole of L inside it (a quarter of its half-power bandwidth apart),
 /// sorted: the grid the margins are searched on, and the plots' grid.

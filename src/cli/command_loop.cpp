@@ -47,7 +47,12 @@ const char* const kHelp =
     "                       the designed P loop of docs/position-loop.md)\n"
     "  --sensor S           the position loop's sensor: encoder (default) or autocollimator\n"
     "  --omega F:T:N        the csv grid and the plots' range, rad/s (default 1e-3:1e4:4000)\n"
-    "  --plot FILE.svg      Nyquist (near the critical point), Nichols and Bode plots of L\n";
+    "  --plot FILE.svg      Nyquist (near the critical point), Nichols and Bode plots of L\n"
+    "  --locus F:T:N        the root locus instead: the closed-loop poles (eigenvalues of\n"
+    "                       A - g B C) at N log-spaced gain factors g from F to T on L (on the\n"
+    "                       valve loop g scales K_r), CSV gain_factor,pole_real_1_s,pole_imag_rad_s;\n"
+    "                       the stability boundaries (g where a pole crosses the imaginary\n"
+    "                       axis, by bisection) on standard error; with --plot, the s-plane\n";
 
 constexpr long kMaxFrequencies = 1000000;
 
@@ -66,7 +71,7 @@ std::string fixed1(double v) {
 
 int run_loop(int argc, char** argv) {
   const Arguments args = parse(argc, argv, 2,
-                               {"--modes", "--damping", "--set", "--break", "--kp", "--ki", "--sensor", "--format", "--omega", "--plot"});
+                               {"--modes", "--damping", "--set", "--break", "--kp", "--ki", "--sensor", "--format", "--omega", "--plot", "--locus"});
   if (args.help) {
     std::printf(kHelp, kModelOptionsHelp);
     return kExitOk;
@@ -103,9 +108,68 @@ int run_loop(int argc, char** argv) {
   if (!plot.empty() && plot.size() >= 4 && plot.compare(plot.size() - 4, 4, ".svg") != 0)
     throw UsageError("--plot: loop plots are SVG (FILE.svg)");
 
+  io::Range locus{0, 0, 0};
+  if (args.has("--locus")) {
+    try {
+      locus = io::parse_range(args.single("--locus", ""), 2, 10000, "--locus");
+    } catch (const io::ParseError& e) {
+      throw UsageError(e.what());
+    }
+    if (!(locus.from > 0.0 && locus.to > locus.from)) throw UsageError("--locus needs 0 < FROM < TO (gain factors)");
+  }
   const ModelSelection sel = select_model(args);
   const linear::LumpedAxis axis = linear::lump(sel.model, sel.options);
   const analysis::LoopTransfer L = analysis::loop_transfer(axis, at, pos);
+  if (locus.count > 0) {
+    const std::vector<double> g = analysis::log_space(locus.from, locus.to, static_cast<int>(locus.count));
+    const auto poles = analysis::root_locus(L, g);
+    std::string out = "gain_factor,pole_real_1_s,pole_imag_rad_s\n";
+    for (std::size_t i = 0; i < g.size(); ++i)
+      for (const auto& p : poles[i]) {
+        report::JsonWriter::append_number(out, g[i]);
+        out += ',';
+        report::JsonWriter::append_number(out, p.real());
+        out += ',';
+        report::JsonWriter::append_number(out, p.imag());
+        out += '\n';
+      }
+    std::fwrite(out.data(), 1, out.size(), stdout);
+    std::fflush(stdout);
+    for (const auto& b : analysis::stability_boundaries(L, locus.from, locus.to))
+      std::fprintf(stderr, "stability boundary: gain factor %.8g (%.4f dB), a pole crosses the imaginary axis at %.6g rad/s, %s above\n",
+                   b.gain, 20.0 * std::log10(b.gain), b.frequency_rad_s, b.becomes_unstable ? "unstable" : "stable");
+    if (!plot.empty()) {
+      report::Chart c;
+      c.title = "root locus of the " + std::string(analysis::to_string(at)) + " loop, gain factor " + report::JsonWriter::number(locus.from) +
+                " to " + report::JsonWriter::number(locus.to) + ": " + sel.model.name;
+      c.x_label = "real part, 1/s";
+      c.y_label = "imaginary part, rad/s";
+      report::ChartSeries lo{"g = " + report::JsonWriter::number(locus.from), {}, {}}, mid{"between", {}, {}},
+          hi{"g = " + report::JsonWriter::number(locus.to), {}, {}}, one{"g = 1 (the model)", {}, {}};
+      for (std::size_t i = 0; i < g.size(); ++i)
+        for (const auto& p : poles[i]) {
+          auto& s = i == 0 ? lo : i + 1 == g.size() ? hi : mid;
+          s.x.push_back(p.real());
+          s.y.push_back(p.imag());
+          s.x.push_back(std::nan(""));  // points, not a line
+          s.y.push_back(std::nan(""));
+        }
+      const std::vector<std::complex<double>> at_one = analysis::root_locus(L, {1.0})[0];  // a copy: the locus is a temporary
+      for (const auto& p : at_one) {
+        one.x.push_back(p.real());
+        one.y.push_back(p.imag());
+        one.x.push_back(std::nan(""));
+        one.y.push_back(std::nan(""));
+      }
+      c.series = {mid, lo, hi, one};
+      c.marks.push_back({true, 0.0, "imaginary axis"});
+      io::OutputFile f(plot);
+      f << report::svg_chart(c);
+      f.close();
+      std::fprintf(stderr, "written: %s\n", plot.c_str());
+    }
+    return kExitOk;
+  }
   const analysis::LoopMargins m = analysis::loop_margins(L);
   const std::string what = std::string(analysis::to_string(at)) +
                            (at == analysis::LoopBreak::RateCommand

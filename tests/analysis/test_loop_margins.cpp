@@ -140,3 +140,25 @@ TEST(LoopMargins, ThePositionLoopAtTheRateCommandIsKpOverSAtLowFrequency) {
   g.sensor = linear::Output::Tachometer;
   EXPECT_THROW(analysis::loop_transfer(ax, analysis::LoopBreak::RateCommand, g), std::invalid_argument);
 }
+
+TEST(LoopMargins, TheRootLocusCrossesTheAxisAtTheGainMargin) {
+  // An independent reading of the gain margin: the closed loop A - g B C loses
+  // stability at g = 10^(GM/20), a pole crossing the imaginary axis at the phase
+  // crossover frequency. The position loop at the rate command, damping 0.02:
+  // GM 17.627 dB at 9.178 rad/s (and Octave control's margin: 7.6092 at 9.1780).
+  // Measured: boundary 7.60918 against 10^(GM/20) = 7.60918, at 9.17798 rad/s.
+  const linear::LumpedAxis ax = axis("dsn70m-elevation", 0.02);
+  const auto L = analysis::loop_transfer(ax, analysis::LoopBreak::RateCommand, {});
+  const auto m = analysis::loop_margins(L);
+  ASSERT_TRUE(m.gain_margin_dB.has_value());
+  const auto b = analysis::stability_boundaries(L, 0.1, 100.0);
+  ASSERT_FALSE(b.empty());
+  EXPECT_TRUE(b.front().becomes_unstable);
+  EXPECT_NEAR(b.front().gain, std::pow(10.0, *m.gain_margin_dB / 20.0), 1e-6 * b.front().gain);
+  EXPECT_NEAR(b.front().frequency_rad_s, *m.gain_margin_frequency_rad_s, 1e-4 * b.front().frequency_rad_s);
+  // the locus at g = 1 is the closed loop's own poles
+  const auto p1 = analysis::root_locus(L, {1.0})[0];
+  double worst = -1e300;
+  for (const auto& p : p1) worst = std::max(worst, p.real());
+  EXPECT_NEAR(worst, m.closed_loop_max_real, 1e-12);
+}

@@ -455,6 +455,12 @@ TEST(Cli, LoopGivesTheMarginsAndEveryCrossover) {
   const std::string text((std::istreambuf_iterator<char>(svg_in)), std::istreambuf_iterator<char>());
   EXPECT_TRUE(contains(text, "Nyquist")) << text.substr(0, 200);
   EXPECT_TRUE(contains(text, "Nichols"));
+  // the root locus over the gain: the stability boundary at the gain margin (17.16 dB above)
+  const CliRun lo = run("loop dsn70m-elevation --break rate-command --locus 0.5:50:40 --plot " + tmp_dir() + "/locus.svg");
+  ASSERT_EQ(lo.code, 0) << lo.out;
+  EXPECT_EQ(lo.stdout_text.rfind("gain_factor,pole_real_1_s,pole_imag_rad_s\n", 0), 0u);
+  EXPECT_TRUE(contains(lo.out, "stability boundary: gain factor 7.2")) << lo.out;  // 10^(17.157/20) = 7.21
+  EXPECT_EQ(run("loop dsn70m-elevation --locus 0:1:5").code, 2);
   // bad input
   EXPECT_EQ(run("loop dsn70m-elevation --break nowhere").code, 2);
   EXPECT_EQ(run("loop dsn70m-elevation --kp 2").code, 2);  // a position gain with the valve break
