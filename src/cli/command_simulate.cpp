@@ -267,26 +267,38 @@ int run_simulate(int argc, char** argv) {
     std::vector<report::LimitLine> mesh_limits;
     if (sc.machine.backlash && sc.machine.clearance > 0.0)
       mesh_limits = {{500.0 * sc.machine.clearance, "flank (+clearance/2)"}, {-500.0 * sc.machine.clearance, "flank (-clearance/2)"}};
-    report::write_timeseries_plots(
-        csv_path,
-        {{dir + "/rates.svg", title,
-          {{"rate, axis deg/s", {{col("rate_command_deg_s"), "command"}, {col("tachometer_deg_s"), "tachometer"}, {col("encoder_rate_deg_s"), "encoder"}}, {}}},
-          {}, events, event_kinds},
-         {dir + "/errors.svg", title,
-          {{"position error, mdeg", {{col("encoder_error_mdeg"), "encoder"}, {col("autocollimator_error_mdeg"), "autocollimator"}}, {}}},
-          {}, events, event_kinds},
-         {dir + "/hydraulics.svg", title,
-          {{"pressure, psia", {{col("P_A_psia"), "P_A"}, {col("P_B_psia"), "P_B"}}, pressure_limits},
-           {"valve current, mA", {{col("valve_current_mA"), "current"}}, {{sum.valve_current_limit_mA, "rated"}, {-sum.valve_current_limit_mA, "-rated"}}}},
-          {}, events, event_kinds},
-         {dir + "/meshes.svg", title,
-          {{"mesh deflection, motor mrad",
-            {{col("mesh1_deflection_mrad"), "mesh 1"}, {col("mesh2_deflection_mrad"), "mesh 2"}, {col("mesh3_deflection_mrad"), "mesh 3"},
-             {col("mesh4_deflection_mrad"), "mesh 4"}},
-            mesh_limits},
-           {"mesh torque, N-m",
-            {{col("mesh1_torque_Nm"), "mesh 1"}, {col("mesh2_torque_Nm"), "mesh 2"}, {col("mesh3_torque_Nm"), "mesh 3"}, {col("mesh4_torque_Nm"), "mesh 4"}}, {}}},
-          {}, events, event_kinds}});
+    // each plot built by name (GCC 12 warns of a maybe-uninitialized ColumnAxis inside
+    // one nested brace list of these aggregates)
+    std::vector<report::TimeseriesPlot> figs;
+    auto fig = [&](const std::string& file, std::vector<report::Panel> panels) {
+      report::TimeseriesPlot p;
+      p.path = dir + "/" + file;
+      p.title = title;
+      p.panels = std::move(panels);
+      p.events = events;
+      p.event_kinds = event_kinds;
+      figs.push_back(std::move(p));
+    };
+    auto panel = [](const std::string& ylabel, std::vector<std::pair<int, std::string>> columns, std::vector<report::LimitLine> limits = {}) {
+      report::Panel p;
+      p.ylabel = ylabel;
+      p.columns = std::move(columns);
+      p.limits = std::move(limits);
+      return p;
+    };
+    fig("rates.svg", {panel("rate, axis deg/s", {{col("rate_command_deg_s"), "command"}, {col("tachometer_deg_s"), "tachometer"},
+                                                {col("encoder_rate_deg_s"), "encoder"}})});
+    fig("errors.svg", {panel("position error, mdeg", {{col("encoder_error_mdeg"), "encoder"}, {col("autocollimator_error_mdeg"), "autocollimator"}})});
+    fig("hydraulics.svg", {panel("pressure, psia", {{col("P_A_psia"), "P_A"}, {col("P_B_psia"), "P_B"}}, pressure_limits),
+                           panel("valve current, mA", {{col("valve_current_mA"), "current"}},
+                                 {{sum.valve_current_limit_mA, "rated"}, {-sum.valve_current_limit_mA, "-rated"}})});
+    fig("meshes.svg", {panel("mesh deflection, motor mrad",
+                             {{col("mesh1_deflection_mrad"), "mesh 1"}, {col("mesh2_deflection_mrad"), "mesh 2"},
+                              {col("mesh3_deflection_mrad"), "mesh 3"}, {col("mesh4_deflection_mrad"), "mesh 4"}},
+                             mesh_limits),
+                       panel("mesh torque, N-m", {{col("mesh1_torque_Nm"), "mesh 1"}, {col("mesh2_torque_Nm"), "mesh 2"},
+                                                  {col("mesh3_torque_Nm"), "mesh 3"}, {col("mesh4_torque_Nm"), "mesh 4"}})});
+    report::write_timeseries_plots(csv_path, figs);
   } catch (const report::PlotError& e) {
     std::cerr << "antservo simulate: " << e.what() << "\n";
     rc = rc == kExitOk ? kExitFailure : rc;

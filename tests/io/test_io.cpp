@@ -161,7 +161,7 @@ TEST(Gnuplot, InputTextNeverReachesGnuplotsShell) {
   std::ofstream(csv) << "time_s,y\n0,1\n1,2\n";
   const std::string svg = scratch("plot.svg");
   const std::string evil = "t\n!touch " + marker + "\nset output '" + marker + "'\n`touch " + marker + "` @x '";
-  report::write_timeseries_plot(svg, evil, csv, {{evil, {{2, evil}}}}, report::ColumnAxis{evil});
+  report::write_timeseries_plot(svg, evil, csv, {{evil, {{2, evil}}, {}}}, report::ColumnAxis{evil});
   report::BodeSeries b;
   b.name = evil;
   b.append(1.0, {1.0, 0.0});
@@ -179,12 +179,12 @@ TEST(Gnuplot, MissingFolderAndEmptyColumnsAreHandled) {
   std::ofstream(csv) << "x,a,b\n1,NaN,2\n2,NaN,3\n";
   // An all-NaN column (a sweep in which no mesh opened) is an empty legend entry, not a gnuplot failure.
   const std::string svg = scratch("nan.svg");
-  report::write_timeseries_plot(svg, "t", csv, {{"a", {{2, "a"}}}, {"b", {{3, "b"}, {2, "a"}}}}, report::ColumnAxis{"x", false, true, 1.0, 2.0});
+  report::write_timeseries_plot(svg, "t", csv, {{"a", {{2, "a"}}, {}}, {"b", {{3, "b"}, {2, "a"}}, {}}}, report::ColumnAxis{"x", false, true, 1.0, 2.0});
   std::ifstream in(svg);
   const std::string text((std::istreambuf_iterator<char>(in)), {});
   EXPECT_NE(text.find("a (no data)"), std::string::npos);
   try {
-    report::write_timeseries_plot(scratch("nowhere/x.svg"), "t", csv, {{"b", {{3, "b"}}}});
+    report::write_timeseries_plot(scratch("nowhere/x.svg"), "t", csv, {{"b", {{3, "b"}}, {}}});
     ADD_FAILURE() << "a plot into a missing folder was not refused";
   } catch (const report::PlotError& e) {
     EXPECT_NE(std::string(e.what()).find("nowhere/x.svg"), std::string::npos) << e.what();

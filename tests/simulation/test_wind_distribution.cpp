@@ -108,10 +108,11 @@ TEST(WindDistribution, StaticDeflectionMatchesTheStiffnessMatrixClosedForm) {
         set_q("alidade 2", cf.x[static_cast<std::size_t>(params.axis.modes) + 2]);
       }
       m.derivative(0.0, y.data(), yd.data());
-      for (std::size_t i = 0; i < st.size(); ++i)
-        if (st[i].name.rfind("u ", 0) == 0)  // accelerations: measured at most 1.6e-14 of W / J_m
-          EXPECT_NEAR(yd[i], 0.0, 1e-13 * W / params.axis.J_m)
-              << label << " " << st[i].name;
+      for (std::size_t i = 0; i < st.size(); ++i) {
+        if (st[i].name.rfind("u ", 0) == 0) {  // accelerations: measured at most 1.6e-14 of W / J_m
+          EXPECT_NEAR(yd[i], 0.0, 1e-13 * W / params.axis.J_m) << label << " " << st[i].name;
+        }
+      }
       const multibody::MachineSample smp = m.sample(0.0, y.data());
       EXPECT_NEAR(smp.encoder_angle, cf.encoder, 1e-12 * std::abs(cf.encoder)) << label;
 
