@@ -72,7 +72,7 @@ LoopTransfer loop_transfer(const linear::LumpedAxis& axis, LoopBreak at, const P
   const Eigen::Index n = cl.states();
   const bool pi = position.ki > 0.0;
   const Eigen::Index m = n + 1 + (pi ? 1 : 0);
-  const double B0 = Z1 / P1;
+  const double B0 = axis.rate_loop.input_scale_B0();
   L.A = Eigen::MatrixXd::Zero(m, m);
   L.A.topLeftCorner(n, n) = cl.F;
   L.A.block(n, 0, 1, n) = cl.h(position.sensor);

@@ -91,14 +91,13 @@ int run_freqresp(int argc, char** argv) {
   const analysis::FrequencyResponse fr(ss.F, ss.G, C);
   const std::vector<double> omega = analysis::log_space(range.from, range.to, range.count);
 
-  // CSV without a plot streams: chunks of frequencies evaluated, formatted (std::to_chars,
-  // shortest round-trip) into one buffer and written, so memory stays bounded and
-  // the process costs little more than the computation.
+  // The CSV streams: chunks of frequencies evaluated, formatted (std::to_chars, shortest
+  // round-trip) into one buffer and written, so memory stays bounded and the process
+  // costs little more than the computation. JSON and the plot hold the whole series.
   const std::size_t m = outputs.size();
-  const bool stream = format == "csv" && plot.empty();
   std::vector<report::BodeSeries> series(m);
   for (std::size_t k = 0; k < m; ++k) series[k].name = linear::to_string(outputs[k]);
-  if (stream) {
+  if (format == "csv") {
     std::string out = "omega_rad_s";
     for (auto o : outputs) out += std::string(",") + linear::to_string(o) + "_magnitude_dB," + linear::to_string(o) + "_phase_deg";
     out += '\n';
@@ -128,38 +127,21 @@ int run_freqresp(int argc, char** argv) {
       out.clear();
     }
     if (std::fflush(stdout) != 0) throw io::WriteError("standard output", std::strerror(errno));
-    return kExitOk;
   }
-  std::vector<std::complex<double>> response(omega.size() * m);
-  fr.evaluate_many(omega.data(), omega.size(), response.data());
-  for (std::size_t i = 0; i < omega.size(); ++i)
-    for (std::size_t k = 0; k < m; ++k) series[k].append(omega[i], response[i * m + k]);
+  if (format == "json" || !plot.empty()) {
+    std::vector<std::complex<double>> response(omega.size() * m);
+    fr.evaluate_many(omega.data(), omega.size(), response.data());
+    for (std::size_t i = 0; i < omega.size(); ++i)
+      for (std::size_t k = 0; k < m; ++k) series[k].append(omega[i], response[i * m + k]);
+  }
 
-  if (format == "csv") {
-    std::string out = "omega_rad_s";
-    for (auto o : outputs) out += std::string(",") + linear::to_string(o) + "_magnitude_dB," + linear::to_string(o) + "_phase_deg";
-    out += '\n';
-    for (std::size_t i = 0; i < omega.size(); ++i) {
-      report::JsonWriter::append_number(out, omega[i]);
-      for (const auto& sr : series) {
-        out += ',';
-        report::JsonWriter::append_number(out, sr.magnitude_db[i]);
-        out += ',';
-        report::JsonWriter::append_number(out, sr.phase_deg[i]);
-      }
-      out += '\n';
-    }
-    std::fwrite(out.data(), 1, out.size(), stdout);
-    std::fflush(stdout);
-  } else {
+  if (format == "json") {
     report::JsonWriter w(std::cout);
     w.begin_object().field("model", sel.model.name).field("loop", loop_s).field("modes", axis.modes);
     w.field("structural_damping", axis.damping).field("units", "omega rad/s; magnitude dB (20 log10 |y/u|); phase deg, unwrapped");
     // the one input scaling (docs/linear-model.md, "Input scaling")
-    w.field("input", loop == linear::Loop::Open ? "u = Q/V, motor rad/s"
-                                                : "r, the rate command in tachometer units (motor rad/s), before the forward network: "
-                                                  "DC gain about 1/B(0); a commanded axis rate is r = B(0) times it");
-    w.field("input_scale_B0", axis.rate_loop.feedback_zero / axis.rate_loop.feedback_pole);
+    w.field("input", ss.input_name);
+    w.field("input_scale_B0", axis.rate_loop.input_scale_B0());
     w.key("omega_rad_s").begin_array();
     for (double v : omega) w.value(v);
     w.end_array();

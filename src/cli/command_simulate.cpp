@@ -261,7 +261,7 @@ int run_simulate(int argc, char** argv) {
     const std::string title = sc.name + " (" + sc.model.name + ")";
     // Columns by name from the time-series table (simulation/output_table.hpp).
     auto col = [](const char* name) { return simulation::timeseries_column(name); };
-    const double psi = 6894.757293168361, atm = 101325.0;
+    const double psi = units::kPsiToPa, atm = units::kAtmospherePa;
     std::vector<report::LimitLine> pressure_limits = {{(sc.drive.P_S + atm) / psi, "supply"}, {0.0, "absolute zero"}};
     if (sc.drive.relief_pressure > 0.0) pressure_limits.push_back({(sc.drive.relief_pressure + atm) / psi, "relief"});
     std::vector<report::LimitLine> mesh_limits;

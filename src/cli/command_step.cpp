@@ -127,7 +127,7 @@ int run_time_response(int argc, char** argv, bool lsim) {
   const ModelSelection sel = select_model(args);
   const linear::LumpedAxis axis = linear::lump(sel.model, sel.options);
   const linear::StateSpace ss = linear::build(axis, loop_s == "open" ? linear::Loop::Open : linear::Loop::Closed);
-  const double B0 = axis.rate_loop.feedback_zero / axis.rate_loop.feedback_pole;
+  const double B0 = axis.rate_loop.input_scale_B0();
   Eigen::VectorXd G = ss.G;
   if (input == "axis-rate") G *= B0;
   Eigen::MatrixXd C(3, ss.states());

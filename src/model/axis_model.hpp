@@ -45,6 +45,9 @@ struct RateLoop {
   double forward_pole = kUnset;   ///< rad/s (report: 0.12)
   double feedback_zero = kUnset;  ///< rad/s (report: 7.1)
   double feedback_pole = kUnset;  ///< rad/s (report: 81)
+  /// B(0) = Z1/P1, the one input scaling (docs/linear-model.md, "Input scaling"): a
+  /// commanded axis rate enters the loop as r = B(0) times it.
+  double input_scale_B0() const { return feedback_zero / feedback_pole; }
 };
 
 /// Most structural modes a model may list. Levy's condensed models of the 34-m to

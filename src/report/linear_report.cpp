@@ -147,7 +147,7 @@ void write_linear_json(std::ostream& os, const analysis::LinearAnalysis& a) {
     w.key(linear::to_string(ss.loop)).begin_object();
     w.field("states", static_cast<int>(ss.states())).field("input", ss.input_name);
     // the one input scaling (docs/linear-model.md): a commanded axis rate is r = B(0) times it
-    if (ss.loop == linear::Loop::Closed) w.field("input_scale_B0", ax.rate_loop.feedback_zero / ax.rate_loop.feedback_pole);
+    if (ss.loop == linear::Loop::Closed) w.field("input_scale_B0", ax.rate_loop.input_scale_B0());
     w.key("state_names").begin_array();
     for (const auto& n : ss.state_names) w.value(n);
     w.end_array();

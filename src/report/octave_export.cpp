@@ -77,7 +77,7 @@ void write_linear_octave(std::ostream& os, const analysis::LinearAnalysis& a) {
     os << "\n% " << p << ": input " << ss.input_name << "\n";
     if (ss.loop == linear::Loop::Closed) {
       // the one input scaling of docs/linear-model.md ("Input scaling")
-      const double B0 = ax.rate_loop.feedback_zero / ax.rate_loop.feedback_pole;
+      const double B0 = ax.rate_loop.input_scale_B0();
       os << "% Input scaling: r is the rate loop's command in tachometer units (motor rad/s), entering\n"
          << "% before the forward network, as in the report. Its DC gain to the tachometer is 1/B(0) =\n"
          << "% P1/Z1 = " << num(1.0 / B0) << " (" << num(-20.0 * std::log10(B0)) << " dB) times L(0)/(1 + L(0)), L(0) the valve loop's DC\n"
@@ -87,7 +87,7 @@ void write_linear_octave(std::ostream& os, const analysis::LinearAnalysis& a) {
     }
     os << p << " = struct();\n";
     if (ss.loop == linear::Loop::Closed)
-      os << p << ".input_scale_B0 = " << num(ax.rate_loop.feedback_zero / ax.rate_loop.feedback_pole) << ";\n";
+      os << p << ".input_scale_B0 = " << num(ax.rate_loop.input_scale_B0()) << ";\n";
     matrix(os, p + ".F", ss.F);
     matrix(os, p + ".G", ss.G);
     Eigen::MatrixXd H(3, ss.states());

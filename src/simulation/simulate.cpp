@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "io/output_file.hpp"
+#include "model/units.hpp"
 #include "model/yaml_util.hpp"
 #include "simulation/cvode_integrator.hpp"
 
@@ -119,7 +120,7 @@ std::string interrupted(const multibody::MachineSample& s, double gear_ratio) {
 /// valve_current_mA), so that a stop message reads against the table.
 std::string describe_state(const multibody::MachineSample& s, double gear_ratio) {
   std::ostringstream os;
-  const double psi = 6894.757293168361;
+  const double psi = units::kPsiToPa;
   os << "t = " << s.time << " s, tachometer " << s.tachometer / gear_ratio * 180.0 / M_PI << " deg/s at the axis, P_A "
      << s.P_A / psi << " psia, P_B " << s.P_B / psi << " psia, valve " << 1000.0 * s.valve_current << " mA";
   return os.str();

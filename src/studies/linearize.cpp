@@ -85,7 +85,7 @@ MachineLinearization linearize_machine(const multibody::AxisMachine& machine, do
 
 linear::StateSpace analytic_reference(const multibody::MachineParameters& p, bool position_input) {
   linear::StateSpace ss = linear::build_closed_loop(p.axis);
-  const double B0 = p.axis.rate_loop.feedback_zero / p.axis.rate_loop.feedback_pole;
+  const double B0 = p.axis.rate_loop.input_scale_B0();
   ss.G *= B0;
   if (!position_input) return ss;
   // The position loop around the rate loop (control::PositionLoop, unsaturated, in

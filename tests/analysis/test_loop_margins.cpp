@@ -94,8 +94,8 @@ TEST(LoopMargins, The70mElevationRateLoopHasTheHandFigures) {
   EXPECT_TRUE(m.phase_crossings.empty());
   EXPECT_FALSE(m.gain_margin_dB.has_value());
   ASSERT_TRUE(m.phase_margin_deg.has_value());
-  EXPECT_NEAR(*m.phase_margin_deg, 21.27, 0.05);
-  EXPECT_NEAR(*m.phase_margin_frequency_rad_s, 184.226, 0.01);
+  EXPECT_NEAR(*m.phase_margin_deg, 21.27, 0.004);  // measured 21.2696
+  EXPECT_NEAR(*m.phase_margin_frequency_rad_s, 184.226, 0.002);  // measured 184.2258
   EXPECT_TRUE(m.stable);
   for (double wc : m.gain_crossings) EXPECT_NEAR(std::abs(L.at_s(cd(0.0, wc))), 1.0, 1e-8) << wc;  // measured 2.2e-9 on the steepest flanks
   const std::vector<double> w = analysis::log_space(m.omega_min, m.omega_max, 1000000);

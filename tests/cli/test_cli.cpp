@@ -424,8 +424,8 @@ TEST(Cli, LoopGivesTheMarginsAndEveryCrossover) {
   const CliRun r = run("loop dsn70m-elevation --format json");
   ASSERT_EQ(r.code, 0) << r.out;
   const YAML::Node j = YAML::Load(r.stdout_text);
-  EXPECT_NEAR(j["phase_margin_deg"].as<double>(), 21.27, 0.05);
-  EXPECT_NEAR(j["phase_margin_frequency_rad_s"].as<double>(), 184.226, 0.01);
+  EXPECT_NEAR(j["phase_margin_deg"].as<double>(), 21.27, 0.004);  // measured 21.2696
+  EXPECT_NEAR(j["phase_margin_frequency_rad_s"].as<double>(), 184.226, 0.002);  // measured 184.2258
   EXPECT_TRUE(j["gain_margin_dB"].IsNull());
   EXPECT_TRUE(j["gain_margin_frequency_rad_s"].IsNull());
   EXPECT_GT(j["delay_margin_s"].as<double>(), 0.0);
@@ -436,8 +436,8 @@ TEST(Cli, LoopGivesTheMarginsAndEveryCrossover) {
   const CliRun p = run("loop dsn70m-elevation --break rate-command --kp 1 --format json");
   ASSERT_EQ(p.code, 0) << p.out;
   const YAML::Node q = YAML::Load(p.stdout_text);
-  EXPECT_NEAR(q["gain_margin_dB"].as<double>(), 17.16, 0.05);
-  EXPECT_NEAR(q["phase_margin_frequency_rad_s"].as<double>(), 0.8965, 0.001);
+  EXPECT_NEAR(q["gain_margin_dB"].as<double>(), 17.16, 0.025);  // measured 17.1574
+  EXPECT_NEAR(q["phase_margin_frequency_rad_s"].as<double>(), 0.8965, 4e-4);  // measured 0.896537
   // the other formats
   const CliRun c = run("loop dsn70m-elevation --format csv --omega 1:100:5");
   ASSERT_EQ(c.code, 0) << c.out;
