@@ -1,20 +1,22 @@
 #!/bin/bash
 # freqresp as a whole process (not a timed test): antservo freqresp at 1e5
-# frequencies of the 70-m elevation closed loop, CSV to /dev/null, best of 5, beside
+# frequencies of the 70-m elevation closed loop, CSV to /dev/null, best of 10, beside
 # Octave control's freqresp on the same model when Octave is installed (the goal is
 # antservo >= 50x faster), else beside the computation alone (bench_frequency_response).
 # Usage: bench/freqresp_process.sh [BUILD_DIR]   (default build)
 set -euo pipefail
 build=${1:-build}
 exe=$build/src/antservo
-best() {  # best wall time of 5 runs of "$@", s
-  local b=1e9
-  for _ in 1 2 3 4 5; do
-    local t0 t1
-    t0=$(date +%s.%N); "$@" > /dev/null; t1=$(date +%s.%N)
-    b=$(python3 -c "print(min($b, $t1 - $t0))")
-  done
-  echo "$b"
+best() {  # best wall time of 10 runs of "$@" (spawn to exit, stdout to /dev/null), s
+  python3 - "$@" <<'PY'
+import subprocess, sys, time
+best = 1e9
+for _ in range(10):
+    t0 = time.perf_counter()
+    subprocess.run(sys.argv[1:], stdout=subprocess.DEVNULL, check=True)
+    best = min(best, time.perf_counter() - t0)
+print(best)
+PY
 }
 whole=$(best "$exe" freqresp dsn70m-elevation --loop closed --omega 0.01:1000:100000)
 printf 'antservo freqresp, 1e5 frequencies, whole process (CSV to /dev/null): %.4f s\n' "$whole"

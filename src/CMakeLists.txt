@@ -18,6 +18,7 @@ add_library(antservo_linear STATIC
   io/sha256.cpp
   io/input_file.cpp
   io/output_file.cpp
+  io/workers.cpp
   ${PROJECT_BINARY_DIR}/generated/embedded_files.cpp
   linear/lumped_axis.cpp
   linear/rate_loop_model.cpp
@@ -36,7 +37,8 @@ add_library(antservo_linear STATIC
   report/svg_chart.cpp
 )
 target_include_directories(antservo_linear PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include> $<INSTALL_INTERFACE:include/antservo> $<INSTALL_INTERFACE:include>)
-target_link_libraries(antservo_linear PUBLIC Eigen3::Eigen yaml-cpp)
+find_package(Threads REQUIRED)
+target_link_libraries(antservo_linear PUBLIC Eigen3::Eigen yaml-cpp Threads::Threads)
 
 # Physics of the nonlinear machine as plain functions (no Simbody): fluid power,
 # calibration against the linear model, gear-mesh backlash and countertorque.
@@ -95,21 +97,28 @@ target_link_libraries(antservo_nonlinear PUBLIC antservo_physics antservo_linear
 # every translation unit that includes Simbody headers is compiled without it.
 target_compile_options(antservo_nonlinear PUBLIC -UNDEBUG)
 target_compile_definitions(antservo_nonlinear PRIVATE ANTSERVO_VERSION="${PROJECT_VERSION}")
-find_package(Threads REQUIRED)
 target_link_libraries(antservo_nonlinear PUBLIC Threads::Threads)
 
-# Command-line parsing shared by the commands (and the fuzz targets of fuzz/).
-add_library(antservo_cli STATIC cli/arguments.cpp)
-target_link_libraries(antservo_cli PUBLIC antservo_linear antservo_nonlinear)
-
-add_executable(antservo
-  cli/main.cpp
+# Command-line parsing shared by the commands (and the fuzz targets of fuzz/), and
+# the linear commands: neither needs Simbody or SUNDIALS.
+add_library(antservo_cli STATIC
+  cli/arguments.cpp
   cli/command_linear.cpp
   cli/command_freqresp.cpp
   cli/command_loop.cpp
   cli/command_step.cpp
   cli/command_diagram.cpp
   cli/command_validate.cpp
+)
+target_link_libraries(antservo_cli PUBLIC antservo_linear antservo_physics)
+
+# Two programs from one main.cpp. antservo runs the linear commands without loading
+# Simbody, SUNDIALS or LAPACK (about 15 ms of dynamic linking saved per run) and
+# hands the nonlinear ones to antservo-machine beside it, which runs every command.
+add_executable(antservo cli/main.cpp)
+target_link_libraries(antservo PRIVATE antservo_cli antservo_linear)
+add_executable(antservo_machine
+  cli/main.cpp
   cli/command_simulate.cpp
   cli/command_linearize.cpp
   cli/command_assumptions.cpp
@@ -117,7 +126,11 @@ add_executable(antservo
   cli/command_study.cpp
   cli/command_report.cpp
 )
-target_link_libraries(antservo PRIVATE antservo_cli antservo_linear antservo_nonlinear)
+target_compile_definitions(antservo_machine PRIVATE ANTSERVO_MACHINE_PROGRAM=1)
+target_link_libraries(antservo_machine PRIVATE antservo_cli antservo_linear antservo_nonlinear)
+set_target_properties(antservo_machine PROPERTIES OUTPUT_NAME antservo-machine)
+# every command can name either program (tests, benchmarks): build both
+add_dependencies(antservo antservo_machine)
 
 # The package's names (antservo::linear, antservo::nonlinear, antservo::antservo for
 # all): the same for a consumer of the installed package (cmake/install.cmake) and
@@ -134,5 +147,5 @@ add_library(antservo::physics ALIAS antservo_physics)
 add_library(antservo::nonlinear ALIAS antservo_nonlinear)
 add_library(antservo::antservo ALIAS antservo_all)
 # The installed program finds its shared CVODE library next to it.
-set_target_properties(antservo PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+set_target_properties(antservo_machine PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 set_target_properties(antservo_cvode PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})

@@ -12,6 +12,7 @@ add_executable(antservo_tests
   cli/test_cli.cpp
   cli/test_cli_input_safety.cpp
   io/test_io.cpp
+  io/test_workers.cpp
   hydraulics/test_fluid_power.cpp
   hydraulics/test_drive.cpp
   hydraulics/test_energy_ledger.cpp

@@ -11,7 +11,6 @@
 #include "io/text.hpp"
 #include "model/model_loader.hpp"
 #include "report/gnuplot.hpp"
-#include "simulation/simulate.hpp"
 
 namespace antservo::cli {
 
@@ -160,15 +159,6 @@ InterruptGuard::~InterruptGuard() {
 const std::atomic<bool>* InterruptGuard::flag() const { return &g_interrupted; }
 
 void make_directories(const std::string& dir) { io::make_directories(dir); }
-
-std::optional<simulation::Integrator> integrator_option(const Arguments& args) {
-  if (!args.has("--integrator")) return std::nullopt;
-  try {
-    return simulation::parse_integrator(args.get("--integrator", ""));
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(std::string("--integrator: ") + e.what());
-  }
-}
 
 std::string plot_option(const Arguments& args, const std::string& flag) {
   if (!args.has(flag)) return "";

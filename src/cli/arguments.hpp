@@ -13,10 +13,6 @@
 #include "model/axis_model.hpp"
 #include "model/yaml_util.hpp"
 
-namespace antservo::simulation {
-enum class Integrator;  // simulation/simulate.hpp
-}
-
 namespace antservo::cli {
 
 /// Exit codes of every command.
@@ -71,9 +67,6 @@ void make_directories(const std::string& dir);
 /// An output path option (--out, --plot): given once, non-empty, without control
 /// characters (they would reach the plot script); `fallback` when absent.
 std::string output_path_option(const Arguments& args, const std::string& flag, const std::string& fallback);
-
-/// --integrator, when given; a bad name is a UsageError.
-std::optional<simulation::Integrator> integrator_option(const Arguments& args);
 
 /// A stop flag raised by SIGINT and SIGTERM while the guard lives (the default
 /// handlers are restored after): long runs stop after the row in progress and still

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -9,6 +10,7 @@
 #include "cli/arguments.hpp"
 #include "io/output_file.hpp"
 #include "io/text.hpp"
+#include "io/workers.hpp"
 #include "cli/commands.hpp"
 #include "linear/rate_loop_model.hpp"
 #include "model/units.hpp"
@@ -57,6 +59,73 @@ Range parse_range(const std::string& s) {
   if (!(r.from > 0.0 && r.to > r.from)) throw UsageError("--omega needs 0 < FROM < TO, got '" + s + "'");
   return {r.from, r.to, static_cast<int>(r.count)};
 }
+
+/// The CSV of the responses at `omega` to standard output, streamed in blocks so that
+/// memory stays bounded (about 0.6 MB however many frequencies) and spread over the
+/// cores. Per block: (1) every core computes the responses, 20 log10 |y| and arg y of
+/// its slice; (2) the phases are unwrapped here, in order, against the previous point
+/// (BodeSeries::append's rule, so the numbers are the JSON's bit for bit); (3) every
+/// core formats its slice (std::to_chars, shortest round-trip); the slices are then
+/// written in order. One core writes the same bytes.
+void write_csv(const analysis::FrequencyResponse& fr, const std::vector<double>& omega,
+               const std::vector<linear::Output>& outputs) {
+  const std::size_t m = outputs.size();
+  std::string header = "omega_rad_s";
+  for (auto o : outputs) header += std::string(",") + linear::to_string(o) + "_magnitude_dB," + linear::to_string(o) + "_phase_deg";
+  header += '\n';
+  const auto put = [](const char* data, std::size_t size) {
+    if (std::fwrite(data, 1, size, stdout) != size) throw io::WriteError("standard output", std::strerror(errno));
+  };
+  put(header.data(), header.size());
+  // 2048 frequencies a block: the fewest page faults (each costs about 20 us on this
+  // virtual machine) for few stage switches; 1e5 frequencies take 49 blocks.
+  const std::size_t kBlock = std::min<std::size_t>(2048, omega.size());
+  io::Workers workers(io::Workers::for_this_machine());
+  const std::size_t parts = workers.parts();
+  std::vector<analysis::FrequencyResponse> solvers(parts, fr);  // one work buffer per core
+  std::vector<double> mag_db(kBlock * m), phase(kBlock * m), last_phase(m, 0.0);
+  std::vector<std::complex<double>> response(kBlock * m);
+  // each part's text, sized once for its longest slice (no clearing, no growth)
+  const std::size_t longest_slice = (kBlock + parts - 1) / parts;
+  std::vector<std::vector<char>> text(parts, std::vector<char>(longest_slice * (2 * m + 1) * (report::JsonWriter::kMaxNumberChars + 1)));
+  std::vector<std::size_t> length(parts, 0);
+  for (std::size_t i0 = 0; i0 < omega.size(); i0 += kBlock) {
+    const std::size_t n = std::min(kBlock, omega.size() - i0), slice = (n + parts - 1) / parts;
+    workers.run([&](std::size_t p) {
+      const std::size_t a = std::min(n, p * slice), b = std::min(n, a + slice);
+      solvers[p].evaluate_many(omega.data() + i0 + a, b - a, response.data() + a * m);
+      for (std::size_t j = a * m; j < b * m; ++j) {
+        const double mag = std::abs(response[j]);
+        mag_db[j] = mag > 0.0 ? 20.0 * std::log10(mag) : -400.0;
+        phase[j] = std::arg(response[j]) * (180.0 / M_PI);
+      }
+    });
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t k = 0; k < m; ++k) {
+        double& ph = phase[i * m + k];
+        if (i0 + i > 0) ph += 360.0 * std::round((last_phase[k] - ph) / 360.0);  // unwrapped, as BodeSeries does
+        last_phase[k] = ph;
+      }
+    workers.run([&](std::size_t p) {
+      const std::size_t a = std::min(n, p * slice), b = std::min(n, a + slice);
+      char* const first = text[p].data();
+      char* c = first;
+      for (std::size_t i = a; i < b; ++i) {
+        c = report::JsonWriter::put_number(c, omega[i0 + i]);
+        for (std::size_t k = 0; k < m; ++k) {
+          *c++ = ',';
+          c = report::JsonWriter::put_number(c, mag_db[i * m + k]);
+          *c++ = ',';
+          c = report::JsonWriter::put_number(c, phase[i * m + k]);
+        }
+        *c++ = '\n';
+      }
+      length[p] = static_cast<std::size_t>(c - first);
+    });
+    for (std::size_t p = 0; p < parts; ++p) put(text[p].data(), length[p]);
+  }
+  if (std::fflush(stdout) != 0) throw io::WriteError("standard output", std::strerror(errno));
+}
 }  // namespace
 
 int run_freqresp(int argc, char** argv) {
@@ -91,43 +160,11 @@ int run_freqresp(int argc, char** argv) {
   const analysis::FrequencyResponse fr(ss.F, ss.G, C);
   const std::vector<double> omega = analysis::log_space(range.from, range.to, range.count);
 
-  // The CSV streams: chunks of frequencies evaluated, formatted (std::to_chars, shortest
-  // round-trip) into one buffer and written, so memory stays bounded and the process
-  // costs little more than the computation. JSON and the plot hold the whole series.
+  // The CSV streams (write_csv); JSON and the plot hold the whole series.
   const std::size_t m = outputs.size();
   std::vector<report::BodeSeries> series(m);
   for (std::size_t k = 0; k < m; ++k) series[k].name = linear::to_string(outputs[k]);
-  if (format == "csv") {
-    std::string out = "omega_rad_s";
-    for (auto o : outputs) out += std::string(",") + linear::to_string(o) + "_magnitude_dB," + linear::to_string(o) + "_phase_deg";
-    out += '\n';
-    constexpr std::size_t kChunk = 4096;
-    std::vector<std::complex<double>> response(kChunk * m);
-    std::vector<double> last_phase(m, 0.0);
-    for (std::size_t i0 = 0; i0 < omega.size(); i0 += kChunk) {
-      const std::size_t n = std::min(kChunk, omega.size() - i0);
-      fr.evaluate_many(omega.data() + i0, n, response.data());
-      out.reserve(out.size() + n * (24 + 48 * m));
-      for (std::size_t i = 0; i < n; ++i) {
-        report::JsonWriter::append_number(out, omega[i0 + i]);
-        for (std::size_t k = 0; k < m; ++k) {
-          const std::complex<double> y = response[i * m + k];
-          const double mag = std::abs(y);
-          double ph = std::arg(y) * (180.0 / M_PI);
-          if (i0 + i > 0) ph += 360.0 * std::round((last_phase[k] - ph) / 360.0);  // unwrapped, as BodeSeries does
-          last_phase[k] = ph;
-          out += ',';
-          report::JsonWriter::append_number(out, mag > 0.0 ? 20.0 * std::log10(mag) : -400.0);
-          out += ',';
-          report::JsonWriter::append_number(out, ph);
-        }
-        out += '\n';
-      }
-      if (std::fwrite(out.data(), 1, out.size(), stdout) != out.size()) throw io::WriteError("standard output", std::strerror(errno));
-      out.clear();
-    }
-    if (std::fflush(stdout) != 0) throw io::WriteError("standard output", std::strerror(errno));
-  }
+  if (format == "csv") write_csv(fr, omega, outputs);
   if (format == "json" || !plot.empty()) {
     std::vector<std::complex<double>> response(omega.size() * m);
     fr.evaluate_many(omega.data(), omega.size(), response.data());

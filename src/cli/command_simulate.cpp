@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "cli/arguments.hpp"
+#include "cli/machine_arguments.hpp"
 #include "cli/commands.hpp"
 #include "io/output_file.hpp"
 #include "studies/envelope.hpp"

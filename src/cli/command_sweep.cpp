@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "cli/arguments.hpp"
+#include "cli/machine_arguments.hpp"
 #include "cli/commands.hpp"
 #include "io/output_file.hpp"
 #include "io/text.hpp"

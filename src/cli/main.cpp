@@ -1,7 +1,18 @@
 // antservo: servo dynamics of the DSN 64-m and 70-m antenna axes.
+//
+// Two programs are built from this file. `antservo` runs the linear commands itself
+// and links neither Simbody nor SUNDIALS, so a linear command does not pay for loading
+// them (about 15 ms of dynamic linking, perf, docs/benchmarks.md); it hands every
+// nonlinear command to `antservo-machine` beside it by execv (same process id, same
+// standard streams and exit code). `antservo-machine` (ANTSERVO_MACHINE_PROGRAM) runs
+// every command in-process.
+#include <cerrno>
 #include <cstring>
 #include <iostream>
 #include <string>
+#ifndef ANTSERVO_MACHINE_PROGRAM
+#include <unistd.h>
+#endif
 
 #include "cli/arguments.hpp"
 #include "cli/commands.hpp"
@@ -34,6 +45,28 @@ const char* const kHelp =
     "exit codes: 0 ok, 1 the command found a failure, 2 bad command line,\n"
     "            3 unusable input file (the message names file, line and key)\n";
 
+#ifndef ANTSERVO_MACHINE_PROGRAM
+/// Replaces this process by antservo-machine (in the same directory as this program,
+/// found through /proc/self/exe) with the same arguments; returns only on failure,
+/// after saying why on stderr.
+int run_in_machine(const std::string& cmd, char** argv) {
+  char self[4096];
+  const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+  std::string machine;
+  if (n > 0) {
+    self[n] = '\0';
+    machine = self;
+    const std::size_t slash = machine.rfind('/');
+    machine = (slash == std::string::npos ? std::string(".") : machine.substr(0, slash)) + "/antservo-machine";
+    execv(machine.c_str(), argv);
+  }
+  std::cerr << "antservo " << antservo::io::printable(cmd) << ": cannot run the nonlinear machine program "
+            << (machine.empty() ? "(no /proc/self/exe)" : machine) << ": " << std::strerror(errno)
+            << "\n(antservo-machine is built and installed beside antservo)\n";
+  return antservo::cli::kExitFailure;
+}
+#endif
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -60,12 +93,18 @@ int main(int argc, char** argv) {
     else if (cmd == "lsim") rc = run_lsim(argc, argv);
     else if (cmd == "diagram") rc = run_diagram(argc, argv);
     else if (cmd == "validate") rc = run_validate(argc, argv);
+#ifdef ANTSERVO_MACHINE_PROGRAM
     else if (cmd == "simulate") rc = run_simulate(argc, argv);
     else if (cmd == "linearize") rc = run_linearize(argc, argv);
     else if (cmd == "assumptions") rc = run_assumptions(argc, argv);
     else if (cmd == "sweep") rc = run_sweep(argc, argv);
     else if (cmd == "study") rc = run_study(argc, argv);
     else if (cmd == "report") rc = run_report(argc, argv);
+#else
+    else if (cmd == "simulate" || cmd == "linearize" || cmd == "assumptions" || cmd == "sweep" || cmd == "study" ||
+             cmd == "report")
+      return run_in_machine(cmd, argv);
+#endif
     else {
       std::cerr << "antservo: unknown command '" << antservo::io::printable(cmd) << "'\n\n" << kHelp;
       return kExitUsage;

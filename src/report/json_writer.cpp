@@ -51,14 +51,17 @@ std::string JsonWriter::number(double v) {
 }
 
 void JsonWriter::append_number(std::string& out, double v) {
+  char b[kMaxNumberChars];
+  out.append(b, put_number(b, v));
+}
+
+char* JsonWriter::put_number(char* p, double v) {
   if (!std::isfinite(v)) throw std::domain_error("JSON cannot hold a non-finite number");
   if (v == 0.0) {
-    out += '0';
-    return;
+    *p = '0';
+    return p + 1;
   }
-  char b[32];
-  const auto r = std::to_chars(b, b + sizeof b, v);
-  out.append(b, r.ptr);
+  return std::to_chars(p, p + kMaxNumberChars, v).ptr;
 }
 
 void JsonWriter::before_value() {

@@ -35,6 +35,9 @@ class JsonWriter {
   static std::string number(double v);
   /// number(v) appended to `out` without a temporary (the fast path of bulk CSV output).
   static void append_number(std::string& out, double v);
+  /// number(v) written at `p`, which must have kMaxNumberChars of room; the end.
+  static char* put_number(char* p, double v);
+  static constexpr std::size_t kMaxNumberChars = 32;  ///< "-2.2250738585072014e-308" is 24
 
  private:
   void before_value();

@@ -121,6 +121,69 @@ TEST(Cli, SetChangesTheModel) {
   EXPECT_DOUBLE_EQ(YAML::Load(b.stdout_text)["loops"]["open"]["F"][5][0].as<double>(), 7.9 * 7.9);
 }
 
+// The CSV is computed and formatted on every core in blocks of 2048 frequencies, with
+// the phase unwrapped in order between them: 5000 frequencies (three blocks, the
+// elevation loop's phase falls through -180 deg and on) must hold exactly the JSON's
+// numbers, and on one core (taskset) exactly the same bytes.
+TEST(Cli, FreqrespCsvOnEveryCoreEqualsJsonAndOneCore) {
+  const std::string args = "freqresp dsn70m-elevation --loop closed --omega 0.01:1000:5000";
+  const CliRun c = run(args);
+  ASSERT_EQ(c.code, 0) << c.out;
+  const CliRun j = run(args + " --format json");
+  ASSERT_EQ(j.code, 0) << j.out;
+  const YAML::Node n = YAML::Load(j.stdout_text);
+  std::istringstream csv(c.stdout_text);
+  std::string line;
+  std::getline(csv, line);
+  const char* names[] = {"tachometer", "encoder", "autocollimator"};
+  std::size_t row = 0, mismatches = 0;
+  double lowest_phase = 0.0;
+  while (std::getline(csv, line)) {
+    std::vector<double> v;
+    std::istringstream cells(line);
+    for (std::string cell; std::getline(cells, cell, ',');) v.push_back(std::strtod(cell.c_str(), nullptr));
+    ASSERT_EQ(v.size(), 7u) << line;
+    mismatches += v[0] != n["omega_rad_s"][row].as<double>();
+    for (int k = 0; k < 3; ++k) {
+      mismatches += v[1 + 2 * k] != n["outputs"][names[k]]["magnitude_dB"][row].as<double>();
+      mismatches += v[2 + 2 * k] != n["outputs"][names[k]]["phase_deg"][row].as<double>();
+    }
+    lowest_phase = std::min(lowest_phase, v[2]);
+    ++row;
+  }
+  EXPECT_EQ(row, 5000u);
+  EXPECT_EQ(mismatches, 0u);
+  EXPECT_LT(lowest_phase, -180.0);  // the unwrapping is exercised (measured: -180.04 deg)
+  if (std::system("taskset -c 0 true > /dev/null 2>&1") == 0) {
+    const std::string exe = ANTSERVO_EXE;
+    FILE* p = popen(("taskset -c 0 " + exe + " " + args).c_str(), "r");
+    ASSERT_NE(p, nullptr);
+    std::string one;
+    char buf[65536];
+    while (std::size_t k = std::fread(buf, 1, sizeof buf, p)) one.append(buf, k);
+    EXPECT_EQ(pclose(p), 0);
+    EXPECT_TRUE(one == c.stdout_text) << "one core wrote " << one.size() << " bytes, every core " << c.stdout_text.size();
+  }
+}
+
+// antservo runs the linear commands itself and hands the nonlinear ones to
+// antservo-machine beside it: without that program a nonlinear command says so and
+// fails (exit 1), and a linear one still runs.
+TEST(Cli, NonlinearCommandsNeedAntservoMachineBesideTheProgram) {
+  const std::string dir = tmp_dir() + "/lonely";
+  ASSERT_EQ(std::system(("mkdir -p " + dir + " && cp " + std::string(ANTSERVO_EXE) + " " + dir + "/antservo").c_str()), 0);
+  const std::string err = dir + "/err.txt";
+  int status = std::system((dir + "/antservo simulate slew-60s 2> " + err + " > /dev/null").c_str());
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  std::ifstream e(err);
+  const std::string text((std::istreambuf_iterator<char>(e)), {});
+  EXPECT_TRUE(contains(text, "antservo simulate: cannot run the nonlinear machine program " + dir + "/antservo-machine")) << text;
+  status = std::system((dir + "/antservo linear dsn70m-elevation > /dev/null 2>&1").c_str());
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  // through the real program the hand-off keeps the exit code of the machine (2: bad option)
+  EXPECT_EQ(run("simulate slew-60s --no-such-option").code, 2);
+}
+
 TEST(Cli, FreqrespCsvJsonAndPlot) {
   const CliRun r = run("freqresp dsn70m-elevation --loop closed --output encoder --omega 0.1:100:50");
   ASSERT_EQ(r.code, 0) << r.out;
