@@ -1,8 +1,9 @@
 #!/bin/bash
 # freqresp as a whole process (not a timed test): antservo freqresp at 1e5
 # frequencies of the 70-m elevation closed loop, CSV to /dev/null, best of 10, beside
-# Octave control's freqresp on the same model when Octave is installed (the goal is
-# antservo >= 50x faster), else beside the computation alone (bench_frequency_response).
+# Octave control's freqresp on the same model and grid (its computation alone, best of
+# 3) when Octave is installed (the goal is antservo >= 50x faster), else beside the
+# computation alone (bench_frequency_response).
 # Usage: bench/freqresp_process.sh [BUILD_DIR]   (default build)
 set -euo pipefail
 build=${1:-build}
@@ -27,11 +28,12 @@ if command -v octave > /dev/null; then
 pkg load control
 model
 w = logspace(-2, 3, 100000);
-tic; H = freqresp(closed_loop.sys, w); t = toc;
+t = Inf;
+for k = 1:3, tic; H = freqresp(closed_loop.sys, w); t = min(t, toc); end
 printf('%.4f\n', t);
 M
   oct=$(cd "$tmp" && octave --quiet --no-gui run.m 2>/dev/null | grep -E "^[0-9.]+$" | tail -1)
-  printf 'Octave control freqresp, same model and grid: %.4f s (antservo %.0fx faster)\n' "$oct" "$(python3 -c "print($oct / $whole)")"
+  printf 'Octave control freqresp, same model and grid, best of 3: %.4f s (antservo %.0fx faster)\n' "$oct" "$(python3 -c "print($oct / $whole)")"
   rm -rf "$tmp"
 else
   echo "Octave not installed: the computation alone, for comparison:"

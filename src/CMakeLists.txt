@@ -38,7 +38,15 @@ add_library(antservo_linear STATIC
 )
 target_include_directories(antservo_linear PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include> $<INSTALL_INTERFACE:include/antservo> $<INSTALL_INTERFACE:include>)
 find_package(Threads REQUIRED)
-target_link_libraries(antservo_linear PUBLIC Eigen3::Eigen yaml-cpp Threads::Threads)
+# yaml-cpp as the shared library, except in a program that sets ANTSERVO_STATIC (antservo
+# itself, below), which links its archive instead.
+find_library(ANTSERVO_YAML_CPP_ARCHIVE NAMES libyaml-cpp.a)
+if(ANTSERVO_YAML_CPP_ARCHIVE)
+  set(_yaml "$<IF:$<BOOL:$<TARGET_PROPERTY:ANTSERVO_STATIC>>,${ANTSERVO_YAML_CPP_ARCHIVE},yaml-cpp>")
+else()
+  set(_yaml yaml-cpp)
+endif()
+target_link_libraries(antservo_linear PUBLIC Eigen3::Eigen "${_yaml}" Threads::Threads)
 
 # Physics of the nonlinear machine as plain functions (no Simbody): fluid power,
 # calibration against the linear model, gear-mesh backlash and countertorque.
@@ -117,6 +125,15 @@ target_link_libraries(antservo_cli PUBLIC antservo_linear antservo_physics)
 # hands the nonlinear ones to antservo-machine beside it, which runs every command.
 add_executable(antservo cli/main.cpp)
 target_link_libraries(antservo PRIVATE antservo_cli antservo_linear)
+# antservo is linked statically where it can be: on this virtual machine every page
+# fault costs about 20 us, and the static program starts in 3 ms instead of 5
+# (docs/benchmarks.md). Not under the sanitizers, whose runtimes are shared.
+option(ANTSERVO_STATIC_PROGRAM "Link the linear program antservo statically (when libyaml-cpp.a exists)" ON)
+if(ANTSERVO_STATIC_PROGRAM AND ANTSERVO_YAML_CPP_ARCHIVE AND NOT ANTSERVO_SANITIZE AND NOT ANTSERVO_BUILD_FUZZERS)
+  set_target_properties(antservo PROPERTIES ANTSERVO_STATIC ON)
+  target_include_directories(antservo PRIVATE $<TARGET_PROPERTY:yaml-cpp,INTERFACE_INCLUDE_DIRECTORIES>)
+  target_link_options(antservo PRIVATE -static)
+endif()
 add_executable(antservo_machine
   cli/main.cpp
   cli/command_simulate.cpp

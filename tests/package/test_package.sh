@@ -18,10 +18,15 @@ if [ -n "$san" ]; then
 fi
 cmake --install "$build" --prefix "$tmp/prefix" > "$tmp/install.log" || { cat "$tmp/install.log"; exit 1; }
 for f in include/antservo/linear/rate_loop_model.hpp lib/cmake/antservo/antservoConfig.cmake \
-         lib/cmake/antservo/antservoConfigVersion.cmake lib/pkgconfig/antservo.pc bin/antservo \
+         lib/cmake/antservo/antservoConfigVersion.cmake lib/pkgconfig/antservo.pc bin/antservo bin/antservo-machine \
          share/antservo/models/dsn70m-elevation.yaml share/doc/antservo/LICENSE; do
   [ -e "$tmp/prefix/$f" ] || { echo "not installed: $f"; exit 1; }
 done
+# the installed antservo hands a nonlinear command to the installed antservo-machine,
+# which finds its CVODE library through its RPATH (a scenario of the installed config)
+"$tmp/prefix/bin/antservo" simulate "$tmp/prefix/share/antservo/config/scenarios/linear-rate-step-70m-elevation.yaml" \
+  --no-plot --out "$tmp/sim" > "$tmp/sim.log" 2>&1 || { echo "installed simulate failed:"; cat "$tmp/sim.log"; exit 1; }
+[ -s "$tmp/sim/summary.json" ] || { echo "installed simulate wrote no summary.json"; ls "$tmp/sim"; exit 1; }
 # the reference: the installed program's own poles of the closed loop
 "$tmp/prefix/bin/antservo" linear dsn70m-elevation --loop closed --format json > "$tmp/ref.json"
 python3 - "$tmp/ref.json" > "$tmp/ref.txt" <<'PY'
