@@ -30,6 +30,7 @@ add_library(antservo_linear STATIC
   analysis/time_response.cpp
   analysis/table6_validation.cpp
   report/json_writer.cpp
+  report/shortest_double.cpp
   report/linear_report.cpp
   report/octave_export.cpp
   report/block_diagram.cpp

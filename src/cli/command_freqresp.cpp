@@ -65,8 +65,9 @@ Range parse_range(const std::string& s) {
 /// cores. Per block: (1) every core computes the responses, 20 log10 |y| and arg y of
 /// its slice; (2) the phases are unwrapped here, in order, against the previous point
 /// (BodeSeries::append's rule, so the numbers are the JSON's bit for bit); (3) every
-/// core formats its slice (std::to_chars, shortest round-trip); the slices are then
-/// written in order. One core writes the same bytes.
+/// core formats its slice (shortest round-trip, std::to_chars's bytes:
+/// report/shortest_double.hpp); the slices are then written in order. One core writes
+/// the same bytes.
 void write_csv(const analysis::FrequencyResponse& fr, const std::vector<double>& omega,
                const std::vector<linear::Output>& outputs) {
   const std::size_t m = outputs.size();
@@ -87,7 +88,7 @@ void write_csv(const analysis::FrequencyResponse& fr, const std::vector<double>&
   std::vector<std::complex<double>> response(kBlock * m);
   // each part's text, sized once for its longest slice (no clearing, no growth)
   const std::size_t longest_slice = (kBlock + parts - 1) / parts;
-  std::vector<std::vector<char>> text(parts, std::vector<char>(longest_slice * (2 * m + 1) * (report::JsonWriter::kMaxNumberChars + 1)));
+  std::vector<std::vector<char>> text(parts, std::vector<char>(longest_slice * (2 * m + 1) * (report::JsonWriter::kMaxNumberChars + 1) + report::JsonWriter::kMaxNumberChars));
   std::vector<std::size_t> length(parts, 0);
   for (std::size_t i0 = 0; i0 < omega.size(); i0 += kBlock) {
     const std::size_t n = std::min(kBlock, omega.size() - i0), slice = (n + parts - 1) / parts;

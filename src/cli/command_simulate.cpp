@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "cli/arguments.hpp"
@@ -74,6 +75,10 @@ int run_simulate(int argc, char** argv) {
     return kExitOk;
   }
   if (args.positional.size() != 1) throw UsageError("expected one SCENARIO.yaml");
+  // Ctrl-C from here on stops the run after the row in progress, and everything so far is
+  // written; during the set-up (the loader builds a long gust series) the run then stops
+  // soon after it starts, with the same message.
+  std::optional<InterruptGuard> interrupt(std::in_place);
   simulation::Scenario sc = simulation::load_scenario(args.positional[0], set_overrides(args));
   if (const auto integ = integrator_option(args)) sc.simulation.integrator = *integ;
   if (args.has("--derivative")) {
@@ -131,9 +136,8 @@ int run_simulate(int argc, char** argv) {
   };
   double last_time = 0.0;
   const simulation::SimulationResult res = [&] {
-    const InterruptGuard interrupt;  // Ctrl-C stops after the row in progress; everything so far is written
     simulation::SimulationOptions so = sc.simulation;
-    so.stop_request = interrupt.flag();
+    so.stop_request = interrupt->flag();
     try {
       return simulation::simulate(
           machine, so,
@@ -148,6 +152,7 @@ int run_simulate(int argc, char** argv) {
       throw;
     }
   }();
+  interrupt.reset();  // the default handlers again
   if (progress_shown) std::fprintf(stderr, "\n");
   csv.close();  // checked: "completed" is said only when every row is on disk
 

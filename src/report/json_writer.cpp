@@ -1,4 +1,5 @@
 #include "report/json_writer.hpp"
+#include "report/shortest_double.hpp"
 
 #include <charconv>
 #include <cmath>
@@ -42,12 +43,8 @@ std::string JsonWriter::escape(const std::string& text) {
 }
 
 std::string JsonWriter::number(double v) {
-  if (!std::isfinite(v)) throw std::domain_error("JSON cannot hold a non-finite number");
-  if (v == 0.0) return "0";  // no "-0"
-  // the shortest text that reads back as v (std::to_chars), fixed or scientific
-  char b[32];
-  const auto r = std::to_chars(b, b + sizeof b, v);
-  return std::string(b, r.ptr);
+  char b[kMaxNumberChars];
+  return std::string(b, put_number(b, v));
 }
 
 void JsonWriter::append_number(std::string& out, double v) {
@@ -61,7 +58,9 @@ char* JsonWriter::put_number(char* p, double v) {
     *p = '0';
     return p + 1;
   }
-  return std::to_chars(p, p + kMaxNumberChars, v).ptr;
+  // the shortest text that reads back as v, fixed or scientific: std::to_chars's bytes
+  // (report/shortest_double.hpp), in half its time
+  return write_shortest(p, v);
 }
 
 void JsonWriter::before_value() {

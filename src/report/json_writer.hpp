@@ -30,14 +30,16 @@ class JsonWriter {
   }
 
   static std::string escape(const std::string& s);
-  /// The shortest text that reads back as exactly v (std::to_chars): 0.1, not
-  /// 0.10000000000000001; 0 for -0. Every number antservo writes goes through it.
+  /// The shortest text that reads back as exactly v (std::to_chars's bytes, written by
+  /// report/shortest_double.hpp): 0.1, not 0.10000000000000001; 0 for -0. Every number
+  /// antservo writes goes through it.
   static std::string number(double v);
   /// number(v) appended to `out` without a temporary (the fast path of bulk CSV output).
   static void append_number(std::string& out, double v);
-  /// number(v) written at `p`, which must have kMaxNumberChars of room; the end.
+  /// number(v) written at `p`, which must have kMaxNumberChars of room (it may write
+  /// past the number's end within them); the end of the number.
   static char* put_number(char* p, double v);
-  static constexpr std::size_t kMaxNumberChars = 32;  ///< "-2.2250738585072014e-308" is 24
+  static constexpr std::size_t kMaxNumberChars = 40;  ///< room: write_shortest's kShortestRoom (its longest text is 24)
 
  private:
   void before_value();
