@@ -4,12 +4,15 @@
 // Run: build/bench/bench_frequency_response (one core; the ratio is printed).
 #include <benchmark/benchmark.h>
 
+#include <charconv>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 
 #include "analysis/frequency_response.hpp"
 #include "linear/rate_loop_model.hpp"
 #include "model/model_loader.hpp"
+#include "report/shortest_double.hpp"
 
 using namespace antservo;
 
@@ -60,6 +63,43 @@ void BM_DenseLU(benchmark::State& state) {
   state.counters["points"] = kPoints;
 }
 BENCHMARK(BM_DenseLU)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// The numbers freqresp's CSV formats (magnitudes in dB and phases of the case), one
+// shortest round-trip text each: report::write_shortest beside std::to_chars, which
+// write the same bytes (tests/report/test_shortest_double.cpp).
+const std::vector<double>& csv_numbers() {
+  static const std::vector<double> v = [] {
+    const Case& c = the_case();
+    const analysis::FrequencyResponse fr(c.ss.F, c.ss.G, c.C);
+    std::vector<std::complex<double>> y(c.omega.size() * 3);
+    fr.evaluate_many(c.omega.data(), c.omega.size(), y.data());
+    std::vector<double> out;
+    for (const auto& z : y) {
+      out.push_back(20.0 * std::log10(std::abs(z)));
+      out.push_back(std::arg(z) * 57.29577951308232);
+    }
+    return out;
+  }();
+  return v;
+}
+
+void BM_FormatShortest(benchmark::State& state) {
+  const auto& v = csv_numbers();
+  char b[report::kShortestRoom];
+  for (auto _ : state)
+    for (double x : v) benchmark::DoNotOptimize(report::write_shortest(b, x));
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(v.size()));
+}
+BENCHMARK(BM_FormatShortest)->Unit(benchmark::kMillisecond);
+
+void BM_FormatToChars(benchmark::State& state) {
+  const auto& v = csv_numbers();
+  char b[64];
+  for (auto _ : state)
+    for (double x : v) benchmark::DoNotOptimize(std::to_chars(b, b + sizeof b, x).ptr);
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(v.size()));
+}
+BENCHMARK(BM_FormatToChars)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -1,7 +1,7 @@
 #pragma once
 // The shortest decimal text of a double, as std::to_chars(first, last, v) writes it,
-// about twice as fast (libstdc++'s to_chars, Ryu-based, takes 40-50 ns a number here;
-// this one about 20 ns; bench/bench_frequency_response, BM_Format*).
+// a fifth faster: on freqresp's numbers 30 ns against libstdc++'s (Ryu-based) 37.5 ns
+// here (bench/bench_frequency_response, BM_Format*), on random doubles 37 against 45.
 //
 // Method: R. Giulietti, "The Schubfach way to render doubles" (2020; the algorithm of
 // Java's Double.toString since JDK 19). For v = c 2^q, the rounding interval
