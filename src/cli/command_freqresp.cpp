@@ -16,6 +16,7 @@
 #include "model/units.hpp"
 #include "report/gnuplot.hpp"
 #include "report/json_writer.hpp"
+#include "report/shortest_double.hpp"
 
 namespace antservo::cli {
 
@@ -86,9 +87,11 @@ void write_csv(const analysis::FrequencyResponse& fr, const std::vector<double>&
   std::vector<analysis::FrequencyResponse> solvers(parts, fr);  // one work buffer per core
   std::vector<double> mag_db(kBlock * m), phase(kBlock * m), last_phase(m, 0.0);
   std::vector<std::complex<double>> response(kBlock * m);
-  // each part's text, sized once for its longest slice (no clearing, no growth)
+  // each part's text, sized once for its longest slice (no clearing, no growth): each
+  // number and its separator take at most 25 characters, and the last number's writer
+  // needs its room past it
   const std::size_t longest_slice = (kBlock + parts - 1) / parts;
-  std::vector<std::vector<char>> text(parts, std::vector<char>(longest_slice * (2 * m + 1) * (report::JsonWriter::kMaxNumberChars + 1) + report::JsonWriter::kMaxNumberChars));
+  std::vector<std::vector<char>> text(parts, std::vector<char>(longest_slice * (2 * m + 1) * (report::kShortestMaxChars + 1) + report::JsonWriter::kMaxNumberChars));
   std::vector<std::size_t> length(parts, 0);
   for (std::size_t i0 = 0; i0 < omega.size(); i0 += kBlock) {
     const std::size_t n = std::min(kBlock, omega.size() - i0), slice = (n + parts - 1) / parts;
