@@ -10,6 +10,7 @@ add_executable(antservo_tests
   analysis/test_time_response.cpp
   report/test_json_writer.cpp
   report/test_shortest_double.cpp
+  report/test_svg_chart.cpp
   cli/test_cli.cpp
   cli/test_cli_input_safety.cpp
   io/test_io.cpp

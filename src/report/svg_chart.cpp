@@ -21,6 +21,18 @@ std::string xml_escape(const std::string& s) {
 }
 
 namespace {
+/// Series k's marker at (X, Y): circle, square, triangle, diamond by series.
+std::string marker(std::size_t k, const char* col, double X, double Y) {
+  std::ostringstream m;
+  switch (k % 4) {
+    case 0: m << "<circle class=\"marker\" cx=\"" << X << "\" cy=\"" << Y << "\" r=\"3.5\" fill=\"" << col << "\"/>"; break;
+    case 1: m << "<rect class=\"marker\" x=\"" << X - 3.5 << "\" y=\"" << Y - 3.5 << "\" width=\"7\" height=\"7\" fill=\"none\" stroke=\"" << col << "\"/>"; break;
+    case 2: m << "<path class=\"marker\" d=\"M" << X << " " << Y - 4 << " L" << X + 4 << " " << Y + 3 << " L" << X - 4 << " " << Y + 3 << " Z\" fill=\"" << col << "\"/>"; break;
+    default: m << "<path class=\"marker\" d=\"M" << X << " " << Y - 4.5 << " L" << X + 4.5 << " " << Y << " L" << X << " " << Y + 4.5 << " L" << X - 4.5 << " " << Y << " Z\" fill=\"none\" stroke=\"" << col << "\"/>"; break;
+  }
+  return m.str();
+}
+
 
 const char* const kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf", "#8c564b", "#e377c2"};
 const char* const kDashes[] = {"", "8,4", "2,3", "10,3,2,3", "5,5", "1,2", "12,4,4,4", "6,2"};
@@ -144,13 +156,7 @@ void chart_body(std::ostringstream& o, const Chart& c, double ox, double oy) {
       const double X = ax.map(s.x[i], x0, x1), Y = ay.map(s.y[i], y0, y1);
       path += (pen ? " L" : " M") + num(X) + " " + num(Y);
       pen = true;
-      // a marker per point: circle, square, triangle, diamond by series
-      if (c.markers) switch (k % 4) {
-        case 0: marks << "<circle cx=\"" << X << "\" cy=\"" << Y << "\" r=\"3.5\" fill=\"" << col << "\"/>"; break;
-        case 1: marks << "<rect x=\"" << X - 3.5 << "\" y=\"" << Y - 3.5 << "\" width=\"7\" height=\"7\" fill=\"none\" stroke=\"" << col << "\"/>"; break;
-        case 2: marks << "<path d=\"M" << X << " " << Y - 4 << " L" << X + 4 << " " << Y + 3 << " L" << X - 4 << " " << Y + 3 << " Z\" fill=\"" << col << "\"/>"; break;
-        default: marks << "<path d=\"M" << X << " " << Y - 4.5 << " L" << X + 4.5 << " " << Y << " L" << X << " " << Y + 4.5 << " L" << X - 4.5 << " " << Y << " Z\" fill=\"none\" stroke=\"" << col << "\"/>"; break;
-      }
+      if (c.markers) marks << marker(k, col, X, Y);
     }
     if (!path.empty())
       o << "<path class=\"series\" d=\"" << path << "\" fill=\"none\" stroke=\"" << col << "\" stroke-width=\"1.8\""
@@ -160,6 +166,7 @@ void chart_body(std::ostringstream& o, const Chart& c, double ox, double oy) {
     const double ly = y1 + 8 + 20.0 * static_cast<double>(k);
     o << "<line x1=\"" << x1 + 14 << "\" y1=\"" << ly << "\" x2=\"" << x1 + 44 << "\" y2=\"" << ly << "\" stroke=\"" << col
       << "\" stroke-width=\"1.8\"" << (dash[0] ? std::string(" stroke-dasharray=\"") + dash + "\"" : std::string()) << "/>";
+    if (c.markers) o << marker(k, col, x1 + 29, ly);  // the series' marker on its legend line
     o << "<text x=\"" << x1 + 50 << "\" y=\"" << ly + 4 << "\">" << xml_escape(s.label) << "</text>\n";
   }
   for (const auto& m : c.marks) {
