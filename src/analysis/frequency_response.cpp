@@ -158,69 +158,60 @@ __attribute__((target_clones("arch=x86-64-v3", "default")))
 void solve_hessenberg_block(Eigen::Index n, Eigen::Index r, Eigen::Index m, const double* T, const double* inv_sub,
                             double beta, const double* C, const double* sr, const double* si, double* work, cd* y,
                             int count) {
-  constexpr int L = kLanes;
-  double* __restrict zr = work;  // z_j of lane l at [j L + l]
-  double* __restrict zi = work + n * L;
-  for (int l = 0; l < L; ++l) {
-    zr[(r - 1) * L + l] = 1.0;
-    zi[(r - 1) * L + l] = 0.0;
+  // one vector holds the kLanes points (GCC vector extension: AVX2 in the x86-64-v3
+  // clone, SSE2 pairs in the default one); each lane's arithmetic is the scalar one
+  static_assert(kLanes == 4, "the vector type holds four lanes");
+  typedef double V __attribute__((vector_size(4 * sizeof(double)), aligned(sizeof(double))));
+  V* __restrict zr = reinterpret_cast<V*>(work);  // z_j of the four points at zr[j]
+  V* __restrict zi = reinterpret_cast<V*>(work + n * kLanes);
+  V s_re, s_im;
+  for (int l = 0; l < kLanes; ++l) {
+    s_re[l] = sr[l];
+    s_im[l] = si[l];
   }
+  const V one = {1.0, 1.0, 1.0, 1.0}, zero = {0.0, 0.0, 0.0, 0.0};
+  zr[r - 1] = one;
+  zi[r - 1] = zero;
   for (Eigen::Index i = r - 1; i >= 1; --i) {
     // row i: -t(i,i-1) z_(i-1) + (s - t(i,i)) z_i - sum_(j>i) t(i,j) z_j = 0
     const double* t = T + i * n;
-    double ar[L], ai[L];
-    for (int l = 0; l < L; ++l) {
-      const double xr = zr[i * L + l], xi = zi[i * L + l];
-      ar[l] = (sr[l] - t[i]) * xr - si[l] * xi;
-      ai[l] = (sr[l] - t[i]) * xi + si[l] * xr;
-    }
+    const V xr = zr[i], xi = zi[i], d = s_re - t[i];
+    V ar = d * xr - s_im * xi;
+    V ai = d * xi + s_im * xr;
     for (Eigen::Index j = i + 1; j < r; ++j) {
-      const double tj = t[j];
-      for (int l = 0; l < L; ++l) {
-        ar[l] -= tj * zr[j * L + l];
-        ai[l] -= tj * zi[j * L + l];
-      }
+      ar -= t[j] * zr[j];
+      ai -= t[j] * zi[j];
     }
-    for (int l = 0; l < L; ++l) {
-      zr[(i - 1) * L + l] = ar[l] * inv_sub[i];
-      zi[(i - 1) * L + l] = ai[l] * inv_sub[i];
-    }
+    zr[i - 1] = ar * inv_sub[i];
+    zi[i - 1] = ai * inv_sub[i];
     // The recurrence grows like prod |s - t_ii| / |t_(i,i-1)|; rescale a lane
     // before it could overflow (the scale cancels in z beta / alpha).
-    for (int l = 0; l < L; ++l)
-      if (std::abs(zr[(i - 1) * L + l]) + std::abs(zi[(i - 1) * L + l]) > 1e150)
+    for (int l = 0; l < kLanes; ++l)
+      if (std::abs(zr[i - 1][l]) + std::abs(zi[i - 1][l]) > 1e150)
         for (Eigen::Index j = i - 1; j < r; ++j) {
-          zr[j * L + l] *= 1e-150;
-          zi[j * L + l] *= 1e-150;
+          zr[j][l] *= 1e-150;
+          zi[j][l] *= 1e-150;
         }
   }
   // Row 1: alpha = ((sI - T) z)_1; the solution is z beta / alpha.
-  double alr[L], ali[L];
-  for (int l = 0; l < L; ++l) {
-    alr[l] = (sr[l] - T[0]) * zr[l] - si[l] * zi[l];
-    ali[l] = (sr[l] - T[0]) * zi[l] + si[l] * zr[l];
+  const V d0 = s_re - T[0];
+  V alr = d0 * zr[0] - s_im * zi[0];
+  V ali = d0 * zi[0] + s_im * zr[0];
+  for (Eigen::Index j = 1; j < r; ++j) {
+    alr -= T[j] * zr[j];
+    ali -= T[j] * zi[j];
   }
-  for (Eigen::Index j = 1; j < r; ++j)
-    for (int l = 0; l < L; ++l) {
-      alr[l] -= T[j] * zr[j * L + l];
-      ali[l] -= T[j] * zi[j * L + l];
-    }
-  double fr[L], fi[L];  // beta / alpha
-  for (int l = 0; l < L; ++l) {
-    const double inv = beta / (alr[l] * alr[l] + ali[l] * ali[l]);
-    fr[l] = alr[l] * inv;
-    fi[l] = -ali[l] * inv;
-  }
+  const V inv = beta / (alr * alr + ali * ali);
+  const V fr = alr * inv, fi = -ali * inv;  // beta / alpha
   for (Eigen::Index k = 0; k < m; ++k) {
     const double* c = C + k * n;
-    double ar[L] = {}, ai[L] = {};
-    for (Eigen::Index j = 0; j < r; ++j)
-      for (int l = 0; l < L; ++l) {
-        ar[l] += c[j] * zr[j * L + l];
-        ai[l] += c[j] * zi[j * L + l];
-      }
-    for (int l = 0; l < count; ++l)
-      y[static_cast<Eigen::Index>(l) * m + k] = cd(ar[l] * fr[l] - ai[l] * fi[l], ar[l] * fi[l] + ai[l] * fr[l]);
+    V ar = zero, ai = zero;
+    for (Eigen::Index j = 0; j < r; ++j) {
+      ar += c[j] * zr[j];
+      ai += c[j] * zi[j];
+    }
+    const V yr = ar * fr - ai * fi, yi = ar * fi + ai * fr;
+    for (int l = 0; l < count; ++l) y[static_cast<Eigen::Index>(l) * m + k] = cd(yr[l], yi[l]);
   }
 }
 

@@ -676,12 +676,19 @@ TEST(CliBugs, TheIssue12BugsStayFixed) {
   EXPECT_TRUE(contains(b.out, "psia")) << b.out;
   EXPECT_TRUE(contains(b.out, " mA")) << b.out;
   // SIGINT during the set-up: the loader builds the gust series of a 1e5 s run (measured
-  // 1.1 s here), and the interrupt still ends in the message and a summary
+  // 1.1 s here), and the interrupt still ends in the message and a summary. The signal is
+  // sent as soon as the process catches SIGINT (its SigCgt mask in /proc), which is when
+  // the guard is installed, just before the loader starts: whatever the machine's load.
   const std::string gusty = std::string(ANTSERVO_SOURCE_DIR) + "/config/scenarios/tracking-70m-elevation-gust.yaml";
   const std::string log2 = d + "/interrupt-setup.txt";
-  std::system(("timeout -s INT 0.3 " + std::string(ANTSERVO_EXE) + " simulate " + gusty +
-               " --no-plot --set duration=100000 --set output_interval=100 --out " + d + "/int2 > " + log2 + " 2>&1")
-                  .c_str());
+  const std::string script = std::string(ANTSERVO_EXE) + " simulate " + gusty +
+                             " --no-plot --set duration=100000 --set output_interval=100 --out " + d + "/int2 > " + log2 +
+                             " 2>&1 & p=$!; i=0; while [ $i -lt 3000 ]; do"
+                             " m=$(awk '/^SigCgt/ {print $2}' /proc/$p/status 2>/dev/null); "
+                             "[ -n \"$m\" ] && [ $(( 0x$m & 2 )) -ne 0 ] && break; sleep 0.01; i=$((i + 1)); done; "
+                             "kill -INT $p; wait $p";
+  std::ofstream(d + "/interrupt-setup.sh") << script << "\n";
+  std::system(("bash " + d + "/interrupt-setup.sh").c_str());
   const std::string t2 = slurp(log2);
   EXPECT_TRUE(contains(t2, "interrupted at t = ")) << t2;
   EXPECT_TRUE(std::ifstream(d + "/int2/summary.json").good()) << t2;
