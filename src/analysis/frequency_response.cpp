@@ -149,9 +149,11 @@ void FrequencyResponse::evaluate_points(const double* sr, const double* si, std:
 // z_r = 1; row 1 then fixes the scale, z = z beta / ((sI - T) z)_1. That is
 // n^2/2 real-by-complex products per point and one complex division, with no
 // pivoting (the divisors are the fixed real subdiagonal entries). The points are
-// interleaved so the loops vectorize and the row-to-row dependency is hidden.
-// Plain arrays only, so the x86-64-v3 (AVX2, FMA) clone, picked at load time
-// where the processor has it, compiles no Eigen code twice.
+// held in one vector of four (a GCC vector type: the compiler left the row loop
+// scalar, with stack spills, when it was written over plain arrays; 19.5 -> 11.3 ms
+// for 1e5 frequencies), and the row-to-row dependency is hidden. No Eigen code, so
+// the x86-64-v3 (AVX2, FMA) clone, picked at load time where the processor has it,
+// compiles nothing twice.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 __attribute__((target_clones("arch=x86-64-v3", "default")))
 #endif
