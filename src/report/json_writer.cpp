@@ -1,7 +1,6 @@
 #include "report/json_writer.hpp"
 #include "report/shortest_double.hpp"
 
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -59,7 +58,7 @@ char* JsonWriter::put_number(char* p, double v) {
     return p + 1;
   }
   // the shortest text that reads back as v, fixed or scientific: std::to_chars's bytes
-  // (report/shortest_double.hpp), in half its time
+  // (report/shortest_double.hpp), a fifth faster
   return write_shortest(p, v);
 }
 
