@@ -29,6 +29,7 @@ add_library(antservo_linear STATIC
   analysis/loop_margins.cpp
   analysis/time_response.cpp
   analysis/table6_validation.cpp
+  report/json_reader.cpp
   report/json_writer.cpp
   report/shortest_double.cpp
   report/linear_report.cpp

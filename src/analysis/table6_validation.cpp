@@ -52,7 +52,7 @@ std::vector<Table6Set> read_table6(const std::string& text, const std::string& f
                                    "complete", "poles", "zeros"});
     Table6Set s;
     s.model = doc.string(doc.required(t, p, "model"), p + ".model");
-    s.modes = static_cast<int>(doc.integer(doc.required(t, p, "modes"), p + ".modes"));
+    s.modes = static_cast<int>(doc.integer(doc.required(t, p, "modes"), p + ".modes", 1, model::kMaxModes));
     const YAML::Node loop = doc.required(t, p, "loop");
     const std::string l = doc.string(loop, p + ".loop");
     if (l != "open" && l != "closed") doc.fail(p + ".loop", loop, "expected open or closed");

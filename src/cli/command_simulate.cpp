@@ -104,7 +104,7 @@ int run_simulate(int argc, char** argv) {
   const std::string dir = output_path_option(args, "--out", "out/" + sc.name);
   make_directories(dir);
   const std::string csv_path = dir + "/timeseries.csv";
-  io::OutputFile csv(csv_path);
+  io::OutputFile csv(csv_path, io::OutputFile::Mode::Streaming);  // grows as the run goes
   csv << simulation::timeseries_header() << '\n';  // the columns' table: simulation/output_table.cpp
 
   const double N = params.gear_ratio;

@@ -53,41 +53,12 @@ const char* const kStepHelp =
 constexpr long kMaxSamples = 1000000;
 const char* const kOutputNames[3] = {"tachometer", "encoder", "autocollimator"};
 
-/// An lsim input file: time_s,value per row after a header; errors name file and line.
+/// An lsim input file: time_s,value rows (io::parse_time_value_table); errors name file and line.
 void read_input_csv(const std::string& path, std::vector<double>& t, std::vector<double>& u) {
-  const std::string text = io::read_input_file(path, "lsim input");
-  std::istringstream in(text);
-  std::string line;
-  int lineno = 0;
-  bool header = true;
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
-    if (header) {
-      header = false;
-      const char c = line[0];
-      if (!(std::isdigit(static_cast<unsigned char>(c)) || c == '-' || c == '+' || c == '.')) continue;  // a header row
-    }
-    const auto comma = line.find(',');
-    if (comma == std::string::npos)
-      throw input::InputError(path, lineno, "row", "expected time_s,value, got '" + io::printable(line.substr(0, 60)) + "'");
-    char* end = nullptr;
-    const std::string a = line.substr(0, comma), b = line.substr(comma + 1);
-    const double tv = std::strtod(a.c_str(), &end);
-    if (a.empty() || *end != '\0' || !std::isfinite(tv))
-      throw input::InputError(path, lineno, "time_s", "expected a finite time in s, got '" + io::printable(a.substr(0, 40)) + "'");
-    const double uv = std::strtod(b.c_str(), &end);
-    if (b.empty() || (*end != '\0' && *end != ',') || !std::isfinite(uv))
-      throw input::InputError(path, lineno, "value", "expected a finite input, got '" + io::printable(b.substr(0, 40)) + "'");
-    if (!t.empty() && !(tv > t.back()))
-      throw input::InputError(path, lineno, "time_s", "expected times increasing, got " + a + " after " + report::JsonWriter::number(t.back()));
-    if (static_cast<long>(t.size()) >= kMaxSamples)
-      throw input::InputError(path, lineno, "row", "expected at most 1000000 rows");
-    t.push_back(tv);
-    u.push_back(uv);
-  }
-  if (t.size() < 2) throw input::InputError(path, lineno, "row", "expected at least two rows of time_s,value");
+  io::TimeValueTable table = io::parse_time_value_table(io::read_input_file(path, "lsim input"), path, kMaxSamples);
+  if (table.t.size() < 2) throw input::InputError(path, 0, "row", "expected at least two rows of time_s,value");
+  t = std::move(table.t);
+  u = std::move(table.v);
 }
 
 int run_time_response(int argc, char** argv, bool lsim) {

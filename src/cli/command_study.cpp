@@ -1,7 +1,15 @@
 // antservo study: one scenario over a grid or a list of cases, on the local cores,
 // as a shard of a batch, resumed, merged, or submitted to Slurm (studies/study.hpp).
+#include <fcntl.h>
+#include <poll.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
+
+#include <cctype>
 #include <climits>
 #include <cstdio>
 #include <cstdlib>
@@ -18,6 +26,8 @@
 #include "studies/envelope.hpp"
 #include "studies/study.hpp"
 #include "studies/study_report.hpp"
+
+extern char** environ;
 
 namespace antservo::cli {
 
@@ -44,12 +54,18 @@ const char* const kHelp =
     "                closed per gust level and clearance, the hand value, the recommendation\n"
     "antservo report DIR writes DIR/report.html from these.\n"
     "A failed case is a row with completed 0 and its reason, and the others run on\n"
-    "(exit 1 then). Ctrl-C stops the cases in progress; the rows written are kept and\n"
-    "--resume goes on from them.\n\n"
+    "(exit 1 then). Ctrl-C or SIGTERM (Slurm's time limit, scancel) stops the cases in\n"
+    "progress: they get no row, the rows written are kept and --resume runs the rest.\n"
+    "The folder is locked while a study writes into it (DIR/.lock); every file is\n"
+    "written beside its name and renamed into place, never through a link.\n\n"
     "options:\n"
     "  --jobs N        parallel threads (default: the core count)\n"
     "  --shard K/N     run the cases k with k mod N = K-1 only (for a batch engine)\n"
-    "  --resume        skip the cases whose row DIR/results.csv already holds\n"
+    "  --resume        keep the completed rows DIR/results.csv holds and run the other\n"
+    "                  cases (the interrupted and the failed); refused when DIR/study.json\n"
+    "                  says the rows are of another study (study file, scenario, model,\n"
+    "                  set:, --set, grid or table changed) or a row is damaged (exit 3)\n"
+    "  --keep-failed   with --resume: keep failed rows too (the exit status stays 1)\n"
     "  --set KEY=VALUE override a scenario key in every case\n"
     "  --slurm         write and submit (sbatch from PATH) a job array whose tasks are the\n"
     "                  shards (DIR/shard-K) and a dependent job that merges them into\n"
@@ -72,35 +88,114 @@ std::string quoted(const std::string& s) {
   return q + "'";
 }
 
-/// Runs a command, returns its standard output; a failure is a runtime_error with it.
-std::string run_capture(const std::string& cmd, int* status) {
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) throw std::runtime_error("cannot run: " + cmd);
+/// A path for a Slurm filename pattern (--output): '%' written as "%%", so Slurm
+/// does not expand it (the tasks could not open their log otherwise).
+std::string slurm_literal(const std::string& s) {
+  std::string o;
+  for (char c : s) o += c == '%' ? std::string("%%") : std::string(1, c);
+  return o;
+}
+
+/// Runs a program with `argv` (no shell: every argument is passed as it is) and
+/// returns its standard output; its standard error goes to `*err`.
+std::string run_capture(const std::vector<std::string>& argv, int* status, std::string* err) {
+  int out_pipe[2], err_pipe[2];
+  if (::pipe2(out_pipe, O_CLOEXEC) != 0) throw std::runtime_error("cannot run " + argv[0] + ": " + std::strerror(errno));
+  if (::pipe2(err_pipe, O_CLOEXEC) != 0) {
+    ::close(out_pipe[0]);
+    ::close(out_pipe[1]);
+    throw std::runtime_error("cannot run " + argv[0] + ": " + std::strerror(errno));
+  }
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_adddup2(&fa, out_pipe[1], 1);
+  posix_spawn_file_actions_adddup2(&fa, err_pipe[1], 2);
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_t pid = 0;
+  const int rc = posix_spawnp(&pid, argv[0].c_str(), &fa, nullptr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  ::close(out_pipe[1]);
+  ::close(err_pipe[1]);
+  if (rc != 0) {
+    ::close(out_pipe[0]);
+    ::close(err_pipe[0]);
+    throw std::runtime_error("cannot run " + argv[0] + " (is it on PATH?): " + std::strerror(rc));
+  }
+  // both pipes read together (poll), so neither fills while the other is read; bounded
   std::string out;
+  err->clear();
+  pollfd fds[2] = {{out_pipe[0], POLLIN, 0}, {err_pipe[0], POLLIN, 0}};
+  int open_fds = 2;
   char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-  const int rc = pclose(p);
-  *status = WIFEXITED(rc) ? WEXITSTATUS(rc) : 128;
+  while (open_fds > 0) {
+    if (::poll(fds, 2, -1) < 0) {
+      if (errno == EINTR) continue;
+      break;
+    }
+    for (int i = 0; i < 2; ++i) {
+      if (fds[i].fd < 0 || !(fds[i].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+      const ssize_t n = ::read(fds[i].fd, buf, sizeof buf);
+      if (n > 0) {
+        std::string& dst = i == 0 ? out : *err;
+        if (dst.size() < (1u << 20)) dst.append(buf, static_cast<std::size_t>(n));
+      } else if (n == 0 || errno != EINTR) {
+        ::close(fds[i].fd);
+        fds[i].fd = -1;
+        --open_fds;
+      }
+    }
+  }
+  int wstatus = 0;
+  while (::waitpid(pid, &wstatus, 0) < 0 && errno == EINTR) {
+  }
+  *status = WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : 128 + (WIFSIGNALED(wstatus) ? WTERMSIG(wstatus) : 0);
   return out;
+}
+
+/// The job id in `sbatch --parsable`'s output: "ID" or "ID;CLUSTER" on its one line,
+/// digits only for the id; anything else is an error quoting what sbatch printed.
+std::string parse_job_id(const std::string& out, const std::string& err, const char* what) {
+  std::string line = out;
+  while (!line.empty() && (line.back() == '\n' || line.back() == '\r' || line.back() == ' ')) line.pop_back();
+  const std::string id = line.substr(0, line.find(';'));
+  const bool ok = !id.empty() && id.size() <= 18 && id.find_first_not_of("0123456789") == std::string::npos &&
+                  line.find('\n') == std::string::npos &&
+                  (line.size() == id.size() || line.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_-",
+                                                                      id.size() + 1) == std::string::npos);
+  if (!ok)
+    throw std::runtime_error(std::string("sbatch of the ") + what + " printed no job id ('ID' or 'ID;CLUSTER' with --parsable): '" +
+                             io::printable(line, 200) + "'" + (err.empty() ? "" : "; its messages: " + io::printable(err, 300)));
+  return id;
+}
+
+/// A Slurm partition (or a comma-separated list of them): the characters of a name.
+void check_partition(const std::string& p) {
+  if (p.empty() || p.size() > 200 ||
+      p.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_.,-") != std::string::npos || p[0] == '-')
+    throw UsageError("--partition expects a Slurm partition name or a comma-separated list of names (letters, digits, _ . , -), got '" +
+                     io::printable(p) + "'");
 }
 
 int run_slurm(const Arguments& args, const studies::StudySpec& spec) {
   if (!args.has("--out")) throw UsageError("--slurm needs --out DIR (a folder every node sees)");
   const int shards = args.get_int("--shards", 4, 1, 10000);
   const std::string partition = args.single("--partition", "");
-  if (const std::string problem = io::text_problem(partition); !problem.empty()) throw UsageError("--partition has " + problem);
+  if (args.has("--partition")) check_partition(partition);
   const std::string dir = fs::absolute(output_path_option(args, "--out", "")).lexically_normal().string();
   make_directories(dir + "/slurm");
   const std::string exe = self_path(), study = fs::absolute(spec.file).string();
   std::string sets;
   for (const auto& o : set_overrides(args)) sets += " --set " + quoted(o.key + "=" + o.value);
-  const std::string part = partition.empty() ? "" : "#SBATCH --partition=" + partition + "\n";
+  // Every value reaches sbatch as its own argument (no shell, no #SBATCH line to
+  // split into words); the scripts hold only quoted values and fixed text.
+  std::vector<std::string> common = {"sbatch", "--parsable"};
+  if (!partition.empty()) common.push_back("--partition=" + partition);
   {
     io::OutputFile t(dir + "/slurm/task.sh");
-    t << "#!/bin/bash\n#SBATCH --job-name=antservo-study\n#SBATCH --array=1-" << shards << "\n" << part
-      << "#SBATCH --output=" << dir << "/slurm/task-%a.log\n"
-      << "# One shard of the study " << spec.file << " (written by antservo study --slurm).\n"
+    t << "#!/bin/bash\n# One shard of the study " << quoted(io::printable(spec.file, 400))
+      << " (written by antservo study --slurm, submitted with --array=1-" << shards << ").\n"
       << "k=${SLURM_ARRAY_TASK_ID}\nmkdir -p " << quoted(dir) << "/shard-$k\n"
       << quoted(exe) << " study " << quoted(study) << " --shard $k/" << shards << " --jobs 1 --resume --out " << quoted(dir)
       << "/shard-$k" << sets << "\nrc=$?\necho $rc > " << quoted(dir) << "/shard-$k/exit\nexit $rc\n";
@@ -108,8 +203,7 @@ int run_slurm(const Arguments& args, const studies::StudySpec& spec) {
   }
   {
     io::OutputFile m(dir + "/slurm/merge.sh");
-    m << "#!/bin/bash\n#SBATCH --job-name=antservo-merge\n" << part << "#SBATCH --output=" << dir << "/slurm/merge.log\n"
-      << "# Joins the shards into " << dir << "/results.csv; fails if any shard did.\n"
+    m << "#!/bin/bash\n# Joins the shards into " << quoted(dir) << "/results.csv; fails if any shard did.\n"
       << "dirs=()\nfor k in $(seq 1 " << shards << "); do dirs+=(" << quoted(dir) << "/shard-$k); done\n"
       << quoted(exe) << " study merge \"${dirs[@]}\" --out " << quoted(dir) << " || exit 1\n"
       << "for k in $(seq 1 " << shards << "); do\n"
@@ -118,17 +212,25 @@ int run_slurm(const Arguments& args, const studies::StudySpec& spec) {
     m.close();
   }
   int status = 0;
-  const std::string array_out = run_capture("sbatch --parsable " + quoted(dir + "/slurm/task.sh") + " 2>&1", &status);
-  if (status != 0) throw std::runtime_error("sbatch of the task array failed (exit " + std::to_string(status) + "): " + array_out);
-  const std::string array_id = array_out.substr(0, array_out.find_first_of(";\n"));
+  std::string err;
+  std::vector<std::string> task_cmd = common;
+  task_cmd.insert(task_cmd.end(), {"--job-name=antservo-study", "--array=1-" + std::to_string(shards),
+                                   "--output=" + slurm_literal(dir) + "/slurm/task-%a.log", dir + "/slurm/task.sh"});
+  const std::string array_out = run_capture(task_cmd, &status, &err);
+  if (status != 0)
+    throw std::runtime_error("sbatch of the task array failed (exit " + std::to_string(status) + "): " + io::printable(array_out + err, 400));
+  const std::string array_id = parse_job_id(array_out, err, "task array");
   std::printf("%s: %zu cases in %d shards, task array job %s\n", spec.file.c_str(), spec.cases.size(), shards, array_id.c_str());
   const bool wait = args.flags.count("--wait") > 0;
-  const std::string merge_cmd = "sbatch --parsable" + std::string(wait ? " --wait" : "") + " --dependency=afterany:" + array_id + " " +
-                                quoted(dir + "/slurm/merge.sh") + " 2>&1";
-  const std::string merge_out = run_capture(merge_cmd, &status);
-  const std::string merge_id = merge_out.substr(0, merge_out.find_first_of(";\n"));
+  std::vector<std::string> merge_cmd = common;
+  if (wait) merge_cmd.push_back("--wait");
+  merge_cmd.insert(merge_cmd.end(), {"--job-name=antservo-merge", "--dependency=afterany:" + array_id,
+                                     "--output=" + slurm_literal(dir) + "/slurm/merge.log", dir + "/slurm/merge.sh"});
+  const std::string merge_out = run_capture(merge_cmd, &status, &err);
   if (!wait) {
-    if (status != 0) throw std::runtime_error("sbatch of the merge job failed (exit " + std::to_string(status) + "): " + merge_out);
+    if (status != 0)
+      throw std::runtime_error("sbatch of the merge job failed (exit " + std::to_string(status) + "): " + io::printable(merge_out + err, 400));
+    const std::string merge_id = parse_job_id(merge_out, err, "merge job");
     std::printf("merge job %s (afterany:%s) writes %s/results.csv\n", merge_id.c_str(), array_id.c_str(), dir.c_str());
     return kExitOk;
   }
@@ -141,13 +243,26 @@ int run_slurm(const Arguments& args, const studies::StudySpec& spec) {
   return kExitOk;
 }
 
+/// The default output folder's name, out/<the study file's stem>, made one safe
+/// name (io::name_problem): a character outside A-Z a-z 0-9 . _ + - becomes '_', and
+/// a name that would start with '.' or '-' ("...yaml", "..yaml") gets "study" before
+/// it, so the folder is always one component inside out/.
+std::string default_folder(const std::string& file) {
+  std::string stem = fs::path(file).stem().string();
+  for (char& c : stem)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '_' && c != '+' && c != '-') c = '_';
+  if (stem.empty() || stem[0] == '.' || stem[0] == '-') stem = "study" + stem;
+  if (stem.size() > io::kMaxNameLength) stem.resize(io::kMaxNameLength);
+  return stem;
+}
+
 int run_envelope_study(const Arguments& args) {
   if (args.has("--shard") || args.flags.count("--resume") || args.flags.count("--slurm"))
     throw UsageError("kind: envelope runs whole (its bisection needs every amplitude before it): no --shard, --resume or --slurm");
   const studies::EnvelopeSpec spec = studies::load_envelope(args.positional[0], set_overrides(args));
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const int jobs = args.get_int("--jobs", cores, 1, 256);
-  const std::string out = output_path_option(args, "--out", "out/" + fs::path(spec.file).stem().string());
+  const std::string out = output_path_option(args, "--out", "out/" + default_folder(spec.file));
   make_directories(out);
   std::printf("%s: envelope of %s, %s %s from %g to %g (%d ladder points), %d jobs\n", spec.file.c_str(), spec.scenario.c_str(),
               spec.input.c_str(), spec.key.c_str(), spec.from, spec.to, spec.ladder, jobs);
@@ -187,7 +302,7 @@ int run_merge(int argc, char** argv) {
 int run_study(int argc, char** argv) {
   if (argc >= 3 && std::string(argv[2]) == "merge") return run_merge(argc, argv);
   const Arguments args = parse(argc, argv, 2, {"--jobs", "--shard", "--out", "--set", "--shards", "--partition"},
-                               {"--resume", "--slurm", "--wait"});
+                               {"--resume", "--keep-failed", "--slurm", "--wait"});
   if (args.help) {
     std::cout << kHelp;
     return kExitOk;
@@ -211,17 +326,26 @@ int run_study(int argc, char** argv) {
   if (args.has("--shard")) {
     const std::string s = args.single("--shard", "");
     const auto slash = s.find('/');
-    char* end = nullptr;
-    const long k = slash == std::string::npos ? 0 : std::strtol(s.c_str(), &end, 10);
-    const long n = slash == std::string::npos ? 0 : std::strtol(s.c_str() + slash + 1, &end, 10);
-    if (slash == std::string::npos || !(k >= 1 && n >= 1 && k <= n && n <= 100000) || (end && *end != '\0'))
-      throw UsageError("--shard expects K/N with 1 <= K <= N <= 100000, got '" + io::printable(s) + "'");
+    long long k = 0, n = 0;
+    try {
+      if (slash == std::string::npos) throw io::ParseError("no '/'");
+      const std::string ks = s.substr(0, slash), ns = s.substr(slash + 1);
+      // digits only: no sign, space, fraction or trailing text
+      if (ks.empty() || ns.empty() || ks.find_first_not_of("0123456789") != std::string::npos ||
+          ns.find_first_not_of("0123456789") != std::string::npos)
+        throw io::ParseError("not digits");
+      n = io::parse_integer(ns, 1, 100000, "--shard");
+      k = io::parse_integer(ks, 1, n, "--shard");
+    } catch (const io::ParseError&) {
+      throw UsageError("--shard expects K/N with 1 <= K <= N <= 100000 (digits only), got '" + io::printable(s) + "'");
+    }
     opt.shard = static_cast<int>(k);
     opt.shards = static_cast<int>(n);
   }
   opt.resume = args.flags.count("--resume") > 0;
-  const std::string stem = fs::path(spec.file).stem().string();
-  opt.out = output_path_option(args, "--out", "out/" + stem);
+  opt.keep_failed = args.flags.count("--keep-failed") > 0;
+  if (opt.keep_failed && !opt.resume) throw UsageError("--keep-failed goes with --resume");
+  opt.out = output_path_option(args, "--out", "out/" + default_folder(spec.file));
   make_directories(opt.out);
   const InterruptGuard interrupt;
   opt.stop = interrupt.flag();
@@ -236,8 +360,9 @@ int run_study(int argc, char** argv) {
   const bool whole = opt.shards == 1 && !r.interrupted;
   if (whole) studies::write_study_outputs(opt.out);  // the summary chart (and the kind's answer) of a whole study
   const std::string chart = whole ? ", " + opt.out + "/study.svg" : "";
-  std::printf("%ld cases in this shard: %ld run, %ld kept from before, %ld failed%s\nwritten: %s/results.csv, %s/study.json%s\n", r.cases,
-              r.ran, r.skipped, r.failed, r.interrupted ? " (interrupted: --resume goes on)" : "", opt.out.c_str(), opt.out.c_str(),
+  const std::string kept_failed = r.kept_failed > 0 ? " (" + std::to_string(r.kept_failed) + " of them failed, kept by --keep-failed)" : "";
+  std::printf("%ld cases in this shard: %ld run, %ld kept from before%s, %ld failed%s\nwritten: %s/results.csv, %s/study.json%s\n", r.cases,
+              r.ran, r.skipped, kept_failed.c_str(), r.failed, r.interrupted ? " (interrupted: --resume goes on)" : "", opt.out.c_str(), opt.out.c_str(),
               chart.c_str());
   return r.failed > 0 || r.interrupted ? kExitFailure : kExitOk;
 }

@@ -5,6 +5,7 @@
 
 #include "analysis/table6_validation.hpp"
 #include "cli/arguments.hpp"
+#include "io/input_file.hpp"
 #include "cli/commands.hpp"
 #include "model/model_loader.hpp"
 
@@ -40,11 +41,7 @@ int run_validate(int argc, char** argv) {
   std::string text, file = "validation/table6.yaml (built-in)";
   if (args.has("--data")) {
     file = args.get("--data", "");
-    std::ifstream in(file);
-    if (!in) throw input::InputError(file, 0, "", "cannot open the file for reading");
-    std::ostringstream os;
-    os << in.rdbuf();
-    text = os.str();
+    text = io::read_input_file(file, "validation data file");  // regular, bounded: no FIFO, device or folder
   } else {
     text = model::builtin_file("validation/table6.yaml");
   }

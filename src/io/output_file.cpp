@@ -6,6 +6,7 @@
 
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <algorithm>
 #include <iostream>
@@ -82,25 +83,79 @@ bool CheckedFileBuffer::close() {
 }
 
 namespace {
-int open_for_writing(const std::string& path) {
+mode_t file_mode() {
+  static const mode_t m = [] {
+    const mode_t u = ::umask(0);  // read once, before any thread writes files
+    ::umask(u);
+    return static_cast<mode_t>(0644 & ~u);
+  }();
+  return m;
+}
+
+/// Opens `path` for writing as OutputFile documents; `*temp` is the temporary name
+/// (empty when the path is a device or FIFO written directly).
+int open_for_writing(const std::string& path, std::string* temp) {
+  if (path.empty()) throw WriteError(path, "empty file name");
   struct stat st {};
-  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) throw WriteError(path, "it is a directory");
-  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOCTTY, 0644);
+  if (::lstat(path.c_str(), &st) == 0) {
+    if (S_ISDIR(st.st_mode)) throw WriteError(path, "it is a directory");
+    if (S_ISLNK(st.st_mode)) {
+      struct stat target {};
+      const bool device = ::stat(path.c_str(), &target) == 0 && (S_ISCHR(target.st_mode) || S_ISFIFO(target.st_mode));
+      if (!device)
+        throw WriteError(path, "it is a symbolic link; antservo does not write through links (remove it or choose another name)");
+      st = target;
+    }
+    if (S_ISCHR(st.st_mode) || S_ISFIFO(st.st_mode)) {
+      const int fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC | O_NOCTTY);
+      if (fd < 0) throw WriteError(path, std::strerror(errno));
+      temp->clear();
+      return fd;
+    }
+    if (!S_ISREG(st.st_mode)) throw WriteError(path, "it is not a regular file");
+  }
+  const std::size_t slash = path.rfind('/');
+  const std::string dir = slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
+  const std::string base = slash == std::string::npos ? path : path.substr(slash + 1);
+  if (base.empty()) throw WriteError(path, "the name ends in '/' (a folder, not a file)");
+  // ".NAME.tmp-XXXXXX" beside the file (the same file system, so the rename is atomic)
+  std::string name = dir + "." + (base.size() <= 200 ? base : base.substr(0, 200)) + ".tmp-XXXXXX";
+  std::vector<char> buf(name.begin(), name.end());
+  buf.push_back('\0');
+  const int fd = ::mkostemp(buf.data(), O_CLOEXEC);
   if (fd < 0) throw WriteError(path, std::strerror(errno));
+  if (::fchmod(fd, file_mode()) != 0) {
+    const int e = errno;
+    ::close(fd);
+    ::unlink(buf.data());
+    throw WriteError(path, std::strerror(e));
+  }
+  *temp = buf.data();
   return fd;
 }
 }  // namespace
 
-OutputFile::OutputFile(std::string path) : path_(std::move(path)), buffer_(open_for_writing(path_)), out_(&buffer_) {}
+OutputFile::OutputFile(std::string path, Mode mode)
+    : path_(std::move(path)), buffer_(open_for_writing(path_, &temp_)), out_(&buffer_) {
+  if (mode == Mode::Streaming) publish();
+}
 
 OutputFile::~OutputFile() {
   if (!closed_) buffer_.close();
+  discard();
+}
+
+void OutputFile::discard() {
+  if (temp_.empty()) return;
+  ::unlink(temp_.c_str());
+  temp_.clear();
 }
 
 void OutputFile::fail(const char* during) {
   const int e = buffer_.error();
   closed_ = true;
   buffer_.close();
+  discard();
   throw WriteError(path_, (e != 0 ? std::string(std::strerror(e)) : std::string("a write failed")) +
                               (during[0] ? std::string(" (") + during + ")" : std::string()));
 }
@@ -111,12 +166,35 @@ void OutputFile::flush() {
   if (!out_.good() || buffer_.error() != 0) fail("while writing");
 }
 
+void OutputFile::publish() {
+  if (temp_.empty()) return;
+  flush();
+  if (::rename(temp_.c_str(), path_.c_str()) != 0) {
+    const int e = errno;
+    closed_ = true;
+    buffer_.close();
+    discard();
+    throw WriteError(path_, std::string(std::strerror(e)) + " (renaming the finished file into place)");
+  }
+  temp_.clear();
+}
+
 void OutputFile::close() {
   if (closed_) return;
   out_.flush();
   if (!out_.good() || buffer_.error() != 0) fail("while writing");
   closed_ = true;
-  if (!buffer_.close()) throw WriteError(path_, std::string(std::strerror(buffer_.error())) + " (closing the file)");
+  if (!buffer_.close()) {
+    const int e = buffer_.error();
+    discard();
+    throw WriteError(path_, std::string(std::strerror(e)) + " (closing the file)");
+  }
+  if (!temp_.empty() && ::rename(temp_.c_str(), path_.c_str()) != 0) {
+    const int e = errno;
+    discard();
+    throw WriteError(path_, std::string(std::strerror(e)) + " (renaming the finished file into place)");
+  }
+  temp_.clear();
 }
 
 void write_file(const std::string& path, const std::string& text) {

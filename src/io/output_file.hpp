@@ -43,12 +43,25 @@ class CheckedFileBuffer : public std::streambuf {
   std::vector<char> buffer_;
 };
 
-/// An output file. The constructor opens it (or throws WriteError); flush() and
+/// An output file, never written in place and never through a link.
+///
+/// The constructor creates a fresh temporary file beside `path` (O_EXCL, so no
+/// planted file or symbolic link is followed) and the text goes there; the file
+/// is renamed onto `path` when it is published: at close() (Mode::Atomic, the
+/// default: a reader, a kill or a failed run never sees half a file, and the old
+/// file stays whole until the new one is complete), or at once (Mode::Streaming:
+/// the file appears at `path` from the start and grows, as a run's time series),
+/// or when publish() is called (a table whose kept part must be whole before it
+/// grows). A `path` that exists as a symbolic link is refused, unless the link
+/// names a device or a FIFO (/dev/stdout), which is written directly, as any
+/// existing device or FIFO is. The constructor throws WriteError; flush() and
 /// close() throw WriteError when any write so far failed, with the system's
-/// reason. The destructor closes without checking: call close() to know.
+/// reason. The destructor of a file never published removes the temporary file
+/// (the old `path`, if any, is untouched); call close() to publish and to know.
 class OutputFile {
  public:
-  explicit OutputFile(std::string path);
+  enum class Mode { Atomic, Streaming };
+  explicit OutputFile(std::string path, Mode mode = Mode::Atomic);
   ~OutputFile();
   OutputFile(const OutputFile&) = delete;
   OutputFile& operator=(const OutputFile&) = delete;
@@ -61,7 +74,10 @@ class OutputFile {
   }
   /// Flushes and checks the stream; throws WriteError on any failed write.
   void flush();
-  /// Flushes, closes and checks; throws WriteError. Idempotent.
+  /// Flushes, checks and renames the file onto its path now; later writes go on
+  /// into the published file. Throws WriteError. Idempotent.
+  void publish();
+  /// Flushes, closes, checks and publishes; throws WriteError. Idempotent.
   void close();
   /// True while no write has failed (cheap: no flush).
   bool good() const { return out_.good(); }
@@ -69,7 +85,9 @@ class OutputFile {
 
  private:
   [[noreturn]] void fail(const char* during);
+  void discard();
   std::string path_;
+  std::string temp_;  ///< the temporary name while not published ("" once published or written directly)
   CheckedFileBuffer buffer_;
   std::ostream out_;
   bool closed_ = false;

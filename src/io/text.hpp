@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace antservo::io {
 
@@ -26,6 +27,10 @@ bool is_valid_utf8(const std::string& s);
 /// `s` for a message: control characters and malformed UTF-8 bytes shown as '?',
 /// cut to `max_chars` bytes with "..." after.
 std::string printable(const std::string& s, std::size_t max_chars = 80);
+
+/// The fields of one CSV line as the program writes it: comma-separated, a field
+/// in double quotes may hold commas and "" for a quote.
+std::vector<std::string> split_csv_line(const std::string& line);
 
 /// A command-line or list value that is not a number in range. what() names the
 /// value and the rule.

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -32,6 +33,16 @@ std::string quote(const std::string& s) {
     else o += c;
   }
   return o + "'";
+}
+// A file name for gnuplot: a name whose first character is '|' (set output) or '<'
+// (a data file) is a command to gnuplot, whatever the quoting. An absolute path
+// starts with '/', so gnuplot only ever sees a path, never a pipe.
+std::string quote_path(const std::string& path) {
+  std::error_code ec;
+  const std::filesystem::path a = std::filesystem::absolute(path, ec);
+  std::string s = ec ? std::string() : a.lexically_normal().string();
+  if (s.empty() || s[0] != '/') s = "./" + path;  // never reached on POSIX: absolute() starts with '/'
+  return quote(s);
 }
 }  // namespace
 
@@ -143,7 +154,7 @@ std::string timeseries_script(const TimeseriesPlot& p, const std::string& csv) {
   const auto& panels = p.panels;
   const auto& x = p.x;
   std::ostringstream s;
-  s << terminal_for(p.path, 1000, 260 * static_cast<int>(panels.size()) + 60) << "\nset output " << quote(p.path) << "\n"
+  s << terminal_for(p.path, 1000, 260 * static_cast<int>(panels.size()) + 60) << "\nset output " << quote_path(p.path) << "\n"
     << "reset\nset termoption noenhanced\nset datafile separator ','\nset datafile missing 'NaN'\nset grid\n"
     << "set key outside right top vertical Left reverse\nset lmargin 12\nset rmargin 30\n"
     << (x.log ? "set logscale x\n" : "unset logscale x\n");
@@ -170,7 +181,7 @@ std::string timeseries_script(const TimeseriesPlot& p, const std::string& csv) {
       // autocollimator, mesh 1 under mesh 2) stay distinguishable
       const std::string style = " lw 1.5 lc " + std::to_string(k + 1) + " dt " + std::to_string(k + 1);
       if (has[k])
-        s << quote(csv) << " using 1:" << panels[i].columns[k].first << " with " << (x.points ? "linespoints pt 7 ps 0.8" : "lines")
+        s << quote_path(csv) << " using 1:" << panels[i].columns[k].first << " with " << (x.points ? "linespoints pt 7 ps 0.8" : "lines")
           << style << " title " << quote(panels[i].columns[k].second);
       else
         s << "NaN with lines" << style << " title " << quote(panels[i].columns[k].second + " (no data)");
@@ -207,7 +218,7 @@ void write_timeseries_plot(const std::string& path, const std::string& title, co
 
 void write_bode_plot(const std::string& path, const std::string& title, const std::vector<BodeSeries>& series) {
   std::ostringstream s;
-  s << terminal_for(path, 1150, 700) << "\nset output " << quote(path) << "\n";
+  s << terminal_for(path, 1150, 700) << "\nset output " << quote_path(path) << "\n";
   for (std::size_t k = 0; k < series.size(); ++k) {
     s << "$d" << k << " << EOD\n";
     const auto& b = series[k];
@@ -243,7 +254,7 @@ void write_bode_plot(const std::string& path, const std::string& title, const st
 void write_pole_zero_map(const std::string& path, const std::string& title, const std::vector<RootSeries>& series) {
   std::ostringstream s;
   s.precision(12);
-  s << terminal_for(path, 1200, 700) << "\nset output " << quote(path) << "\nset termoption noenhanced\n";
+  s << terminal_for(path, 1200, 700) << "\nset output " << quote_path(path) << "\nset termoption noenhanced\n";
   bool any_polar = false;
   for (std::size_t k = 0; k < series.size(); ++k) {
     s << "$s" << k << " << EOD\n";

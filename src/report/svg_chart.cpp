@@ -50,17 +50,33 @@ struct Axis {
     const double t = log ? (std::log10(v) - std::log10(lo)) / (std::log10(hi) - std::log10(lo)) : (v - lo) / (hi - lo);
     return a + t * (b - a);
   }
+  /// At most about a dozen ticks, by an integer index (never `v += step`, which
+  /// cannot advance when the step is below the values' resolution), for any axis.
   std::vector<double> ticks() const {
     std::vector<double> t;
+    if (!(hi > lo) || !std::isfinite(lo) || !std::isfinite(hi)) return {lo, hi};
     if (log) {
-      for (double d = std::pow(10.0, std::floor(std::log10(lo))); d <= hi * 1.0000001; d *= 10.0)
-        if (d >= lo * 0.9999999) t.push_back(d);
+      const long e0 = static_cast<long>(std::floor(std::log10(lo))), e1 = static_cast<long>(std::ceil(std::log10(hi)));
+      const long every = std::max(1L, (e1 - e0 + 11) / 12);  // a label every `every` decades
+      for (long e = e0; e <= e1; ++e) {
+        if ((e - e0) % every != 0) continue;
+        const double d = std::pow(10.0, static_cast<double>(e));
+        if (d > 0.0 && std::isfinite(d) && d >= lo * 0.9999999 && d <= hi * 1.0000001) t.push_back(d);
+      }
       if (t.size() < 2) t = {lo, hi};
       return t;
     }
     const double span = hi - lo, raw = span / 5.0, mag = std::pow(10.0, std::floor(std::log10(raw)));
     const double step = raw / mag < 1.5 ? mag : raw / mag < 3.5 ? 2 * mag : raw / mag < 7.5 ? 5 * mag : 10 * mag;
-    for (double v = std::ceil(lo / step) * step; v <= hi + 1e-9 * span; v += step) t.push_back(std::abs(v) < 1e-12 * span ? 0.0 : v);
+    if (!std::isfinite(step) || !(step > 0.0)) return {lo, hi};
+    const double n0 = std::ceil(lo / step);
+    for (int i = 0; i < 50; ++i) {
+      const double v = (n0 + i) * step;
+      if (v > hi + 1e-9 * span) break;
+      if (!t.empty() && !(v > t.back())) return {lo, hi};  // below the values' resolution
+      t.push_back(std::abs(v) < 1e-12 * span ? 0.0 : v);
+    }
+    if (t.size() < 2) t = {lo, hi};
     return t;
   }
 };
@@ -81,6 +97,12 @@ Axis axis_of(const std::vector<double>& vals, bool log, const std::vector<double
     a.hi = log ? 10.0 : 1.0;
     return a;
   }
+  // values too close to tell apart on a chart (adjacent doubles, 1e16 and 1e16 + 2)
+  // are drawn as one value; values near the limits of double stay finite on the axis
+  lo = std::max(lo, -1e306);
+  hi = std::min(hi, 1e306);
+  if (hi - lo <= 1e-9 * std::max(std::abs(lo), std::abs(hi))) hi = lo;
+  if (log && lo < 1e-300) lo = std::min(1e-300, hi);
   if (hi == lo) {
     const double d = lo == 0.0 ? 1.0 : std::abs(lo) * 0.1;
     lo = log ? lo / 2.0 : lo - d;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 
 #include "io/input_file.hpp"
@@ -279,34 +280,27 @@ Profile read_profile(const Document& doc, const YAML::Node& n, const std::string
     const std::string name = doc.string(f, path + ".file");
     if (const std::string problem = table_path_problem(name); !problem.empty()) doc.fail(path + ".file", f, problem);
     const std::string file = base_dir + name;
+    {
+      // inside the scenario's folder also after links are followed
+      std::error_code e1, e2;
+      const std::filesystem::path real = std::filesystem::canonical(file, e1),
+                                  folder = std::filesystem::canonical(base_dir.empty() ? "." : base_dir, e2);
+      if (!e1 && !e2) {
+        const std::string r = real.string(), d = folder.string() == "/" ? "/" : folder.string() + "/";
+        if (r.compare(0, d.size(), d) != 0)
+          doc.fail(path + ".file", f, "expected a file inside the scenario's folder: '" + io::printable(name) +
+                                          "' is a link to a file outside it");
+      }
+    }
     std::string text;
     try {
       text = io::read_input_file(file, "CSV table");
     } catch (const input::InputError& e) {
       doc.fail(path + ".file", f, e.what());
     }
-    std::istringstream in(text);
-    std::string line;
-    int ln = 0;
-    while (std::getline(in, line)) {
-      ++ln;
-      if (!line.empty() && line.back() == '\r') line.pop_back();
-      if (line.empty() || line[0] == '#') continue;
-      double a = 0, b = 0;
-      char comma = 0;
-      std::istringstream ls(line);
-      if (!(ls >> a >> comma >> b) || comma != ',' || !(ls >> std::ws).eof()) {
-        if (ln == 1) continue;  // header row
-        // The line itself is not echoed: a table is data, and its message names where.
-        throw input::InputError(file, ln, "", "expected 'time_s,value': two numbers separated by a comma");
-      }
-      if (!std::isfinite(a) || !std::isfinite(b)) throw input::InputError(file, ln, "", "expected finite numbers");
-      if (!p.t.empty() && !(a > p.t.back())) throw input::InputError(file, ln, "", "times must increase");
-      if (p.t.size() >= kMaxTableRows)
-        throw input::InputError(file, ln, "", "more than " + std::to_string(kMaxTableRows) + " rows (the limit of a table)");
-      p.t.push_back(a);
-      p.v.push_back(b);
-    }
+    io::TimeValueTable table = io::parse_time_value_table(text, file, kMaxTableRows);
+    p.t = std::move(table.t);
+    p.v = std::move(table.v);
     if (p.t.empty()) doc.fail(path + ".file", f, "the CSV table '" + file + "' has no rows");
     keys = {"kind", "file"};
   } else {

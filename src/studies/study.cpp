@@ -15,11 +15,17 @@
 #include <stdexcept>
 #include <thread>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include "io/input_file.hpp"
 #include "io/output_file.hpp"
 #include "io/sha256.hpp"
 #include "io/text.hpp"
 #include "model/embedded_files.hpp"
+#include "report/json_reader.hpp"
 #include "report/json_writer.hpp"
 #include "simulation/output_table.hpp"
 #include "simulation/run_summary.hpp"
@@ -144,27 +150,130 @@ std::vector<input::Override> case_overrides(const StudySpec& spec, std::size_t k
   return o;
 }
 
-std::string read_text(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+std::string read_text(const std::string& path, const char* what) { return io::read_input_file(path, what); }
 
 /// The model a scenario names, as text: a file beside it, or a built-in model.
 std::string model_text(const std::string& scenario_path, std::string* name) {
-  const YAML::Node root = YAML::Load(read_text(scenario_path));
-  const std::string model = root["model"].IsDefined() ? root["model"].as<std::string>() : "";
+  const input::Document doc(read_text(scenario_path, "scenario file"), scenario_path);
+  const YAML::Node m = doc.root().IsMap() ? doc.root()["model"] : YAML::Node();
+  const std::string model = m.IsDefined() && m.IsScalar() ? m.Scalar() : "";
   *name = model;
   auto ends = [&](const std::string& e) { return model.size() > e.size() && model.compare(model.size() - e.size(), e.size(), e) == 0; };
   if (ends(".yaml") || ends(".yml")) {
     const fs::path p = fs::path(scenario_path).parent_path() / model;
-    return read_text(p.string());
+    return read_text(p.string(), "model file");
   }
   for (const auto& f : embedded::files())
     if (std::string(f.path) == "models/" + model + ".yaml") return f.text;
   return "";
 }
+
+/// What defines a study's cases, each part by its SHA-256 (study.json's fields).
+struct StudyIdentity {
+  std::string model_name;
+  std::vector<std::pair<std::string, std::string>> parts;  ///< {study.json field, SHA-256}
+  std::string definition;                                  ///< SHA-256 over the parts
+};
+
+/// The parts, with the words a message uses for each.
+const std::vector<std::pair<std::string, std::string>> kIdentityParts = {
+    {"study_sha256", "the study file"},
+    {"scenario_sha256", "the scenario file"},
+    {"model_sha256", "the model file"},
+    {"set_sha256", "the overrides (the study's set: and the command line's --set)"},
+    {"cases_sha256", "the cases (kind, keys, grid values or case list)"},
+    {"tables_sha256", "the scenario's table files"},
+};
+
+StudyIdentity identity(const StudySpec& spec) {
+  StudyIdentity id;
+  const std::string model = model_text(spec.scenario, &id.model_name);
+  // unit and record separators between fields: no key or value holds them (text_problem)
+  std::string set;
+  for (const auto& o : spec.base) set += o.key + '\x1f' + o.value + '\x1e';
+  std::string cases = spec.kind + '\x1e';
+  for (const auto& k : spec.keys) cases += k + '\x1f';
+  cases += '\x1e';
+  for (const auto& c : spec.cases) {
+    for (const auto& v : c) cases += v + '\x1f';
+    cases += '\x1e';
+  }
+  const std::string values[] = {io::sha256_hex(spec.text), io::sha256_hex(read_text(spec.scenario, "scenario file")), io::sha256_hex(model),
+                                io::sha256_hex(set), io::sha256_hex(cases), spec.tables_sha256};
+  std::string all;
+  for (std::size_t i = 0; i < kIdentityParts.size(); ++i) {
+    id.parts.push_back({kIdentityParts[i].first, values[i]});
+    all += values[i];
+  }
+  id.definition = io::sha256_hex(all);
+  return id;
+}
+
+/// A study folder's study.json, its top-level fields (an InputError naming it when
+/// it cannot be used).
+std::map<std::string, report::JsonField> read_study_json(const std::string& path, std::string* text = nullptr) {
+  const std::string t = io::read_input_file(path, "study.json of the study folder");
+  try {
+    auto fields = report::read_json_object(t);
+    if (text) *text = t;
+    return fields;
+  } catch (const report::JsonSyntaxError& e) {
+    throw input::InputError(path, e.line(), "", std::string("not a study.json (JSON): ") + e.what());
+  }
+}
+
+std::string field_text(const std::map<std::string, report::JsonField>& f, const std::string& key) {
+  const auto it = f.find(key);
+  return it == f.end() ? std::string() : it->second.text;
+}
+
+/// Refuses (InputError) a folder whose study.json describes another study than `id`.
+void check_same_study(const std::string& path, const StudyIdentity& id, const char* doing) {
+  const auto old = read_study_json(path);
+  const std::string def = field_text(old, "definition_sha256");
+  if (def == id.definition) return;
+  if (def.empty())
+    throw input::InputError(path, 0, "definition_sha256",
+                            std::string("missing (written by an older antservo, or edited): ") + doing +
+                                " cannot tell that the folder's rows belong to this study; run without --resume to start again");
+  std::string changed;
+  for (const auto& [key, value] : id.parts) {
+    if (field_text(old, key) == value) continue;
+    for (const auto& [k, words] : kIdentityParts)
+      if (k == key) changed += (changed.empty() ? "" : "; ") + words;
+  }
+  if (changed.empty()) changed = "the study (its definition digest)";
+  throw input::InputError(path, old.at("definition_sha256").line, "definition_sha256",
+                          std::string(doing) + " needs the same study, and it changed since these rows were written: " + changed +
+                              " (run without --resume to start again, or give another --out)");
+}
+
+/// A lock on a study folder while a study or a merge writes into it.
+class FolderLock {
+ public:
+  explicit FolderLock(const std::string& dir) {
+    const std::string path = dir + "/.lock";
+    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC | O_NOCTTY, 0644);
+    if (fd_ < 0) throw io::WriteError(path, std::strerror(errno));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      const int e = errno;
+      ::close(fd_);
+      fd_ = -1;
+      if (e == EWOULDBLOCK)
+        throw std::runtime_error(dir + ": another antservo study is writing into this folder (it holds " + path +
+                                 "); give each run, and each shard, its own --out folder");
+      throw io::WriteError(path, std::strerror(e));
+    }
+  }
+  ~FolderLock() {
+    if (fd_ >= 0) ::close(fd_);  // releases the lock
+  }
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
 
 }  // namespace
 
@@ -257,6 +366,15 @@ StudySpec parse_study(const std::string& text, const std::string& path, const st
   // The first case must load: a misspelt key or a bad value fails here, before any run.
   const simulation::Scenario first = simulation::load_scenario(s.scenario, case_overrides(s, 0));
   s.setting_columns = setting_names(first);
+  {
+    std::string tables;
+    for (const simulation::Profile* p : {&first.command, &first.wind})
+      for (const std::vector<double>* v : {&p->t, &p->v}) {
+        tables.append(reinterpret_cast<const char*>(v->data()), v->size() * sizeof(double));
+        tables += '\x1e';
+      }
+    s.tables_sha256 = io::sha256_hex(tables);
+  }
   return s;
 }
 
@@ -274,16 +392,15 @@ std::vector<std::string> results_header(const StudySpec& spec) {
 }
 
 std::string study_json(const StudySpec& spec) {
-  std::string model_name;
-  const std::string model = model_text(spec.scenario, &model_name);
+  const StudyIdentity id = identity(spec);
   std::ostringstream js;
   report::JsonWriter w(js);
   w.begin_object();
   w.field("tool", "antservo").field("tool_version", ANTSERVO_VERSION).field("kind", spec.kind);
   w.field("study_file", fs::path(spec.file).filename().string()).field("study", spec.text);
-  w.field("study_sha256", io::sha256_hex(spec.text));
-  w.field("scenario_file", fs::path(spec.scenario).filename().string()).field("scenario_sha256", io::sha256_hex(read_text(spec.scenario)));
-  w.field("model", model_name).field("model_sha256", io::sha256_hex(model));
+  w.field("study_sha256", id.parts[0].second);
+  w.field("scenario_file", fs::path(spec.scenario).filename().string()).field("scenario_sha256", id.parts[1].second);
+  w.field("model", id.model_name).field("model_sha256", id.parts[2].second);
   w.key("keys").begin_array();
   for (const auto& k : spec.keys) w.value(k);
   w.end_array();
@@ -291,6 +408,8 @@ std::string study_json(const StudySpec& spec) {
   for (const auto& o : spec.base) w.field(o.key, o.value);
   w.end_object();
   w.field("cases", static_cast<long>(spec.cases.size()));
+  for (std::size_t i = 3; i < id.parts.size(); ++i) w.field(id.parts[i].first, id.parts[i].second);
+  w.field("definition_sha256", id.definition);
   w.end_object();
   js << '\n';
   return js.str();
@@ -298,8 +417,10 @@ std::string study_json(const StudySpec& spec) {
 
 namespace {
 
-/// One case's row (without the trailing newline).
-std::string run_case(const StudySpec& spec, std::size_t k, const std::atomic<bool>* stop, bool* completed) {
+/// One case's row (without the trailing newline). `*interrupted` when the case was
+/// stopped by `stop` before it completed: its row is not a result.
+std::string run_case(const StudySpec& spec, std::size_t k, const std::atomic<bool>* stop, bool* completed, bool* interrupted) {
+  *interrupted = false;
   std::vector<std::string> row = {std::to_string(k)};
   for (const auto& v : spec.cases[k]) row.push_back(v);
   const std::size_t n_scalars = 1 + simulation::summary_fields().size() + spec.setting_columns.size() + std::size(kStatColumns);
@@ -320,6 +441,7 @@ std::string run_case(const StudySpec& spec, std::size_t k, const std::atomic<boo
     add_linearity(sum, sc, params, kept, res.completed);
     simulation::add_spectral_pointing(sum, sc, params);
     *completed = sum.completed;
+    *interrupted = !sum.completed && stop && stop->load();
     row.push_back(sum.completed ? "1" : "0");
     row.push_back(sum.completed ? "" : res.stop_reason);
     row.push_back(report::JsonWriter::number(res.end_time));
@@ -346,6 +468,7 @@ std::string run_case(const StudySpec& spec, std::size_t k, const std::atomic<boo
     row.push_back(report::JsonWriter::number(res.stats.wall_seconds));
   } catch (const std::exception& e) {
     *completed = false;
+    *interrupted = stop && stop->load();
     row.push_back("0");
     row.push_back(e.what());
     for (std::size_t i = 0; i < n_scalars + 1; ++i) row.emplace_back();
@@ -366,82 +489,183 @@ std::vector<std::string> complete_lines(const std::string& text) {
   return lines;
 }
 
-long case_of(const std::string& line) {
-  const std::size_t comma = line.find(',');
-  const std::string head = line.substr(0, comma);
-  if (head.empty() || head.find_first_not_of("0123456789") != std::string::npos || head.size() > 9)
-    throw std::runtime_error("a results row that does not start with a case number: '" + io::printable(line.substr(0, 40)) + "'");
-  return std::stol(head);
+struct TableRow {
+  std::string line;
+  int line_no = 0;
+  bool completed = false;
+};
+
+/// The rows of a results table, by case, every one checked: the header (equal to
+/// `expected_header` when given), the header's field count, a case number in
+/// [0, cases) given once, completed 0 or 1, a number (or nothing) in every column
+/// after the reason, and, with `spec`, the case's own values in the key columns.
+/// A problem is an InputError naming the file, the line and the column.
+std::map<long, TableRow> read_results(const std::string& path, const std::string& text, std::string* header,
+                                      const std::string* expected_header, std::size_t n_keys, long cases, const StudySpec* spec) {
+  if (text.find('\0') != std::string::npos) {
+    const std::size_t at = text.find('\0');
+    throw input::InputError(path, 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(at), '\n')), "",
+                            "a NUL byte: not a results table");
+  }
+  const std::vector<std::string> lines = complete_lines(text);
+  if (lines.empty()) throw input::InputError(path, 1, "", "empty: no header line (not a study's results table)");
+  if (expected_header && lines[0] != *expected_header)
+    throw input::InputError(path, 1, "", "its header differs from this study's columns: not the results of this study");
+  *header = lines[0];
+  const std::vector<std::string> names = io::split_csv_line(lines[0]);
+  if (names.size() < n_keys + 3 || names[0] != "case" || names[n_keys + 1] != "completed" || names[n_keys + 2] != "reason")
+    throw input::InputError(path, 1, "", "expected the header case, the keys, completed, reason, ... (not a study's results table)");
+  std::map<long, TableRow> rows;
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    const int ln = static_cast<int>(i) + 1;
+    const std::vector<std::string> cells = io::split_csv_line(lines[i]);
+    if (cells.size() != names.size())
+      throw input::InputError(path, ln, "", "expected " + std::to_string(names.size()) + " fields as in the header, got " +
+                                                std::to_string(cells.size()));
+    long k = 0;
+    try {
+      k = static_cast<long>(io::parse_integer(cells[0], 0, cases - 1, "case"));
+    } catch (const io::ParseError&) {
+      throw input::InputError(path, ln, "case", "expected a case number from 0 to " + std::to_string(cases - 1) + " (digits only), got '" +
+                                                    io::printable(cells[0], 20) + "'");
+    }
+    if (cells[0].size() > 1 && cells[0][0] == '0')
+      throw input::InputError(path, ln, "case", "expected a case number without leading zeros, got '" + io::printable(cells[0], 20) + "'");
+    if (cells[n_keys + 1] != "0" && cells[n_keys + 1] != "1")
+      throw input::InputError(path, ln, "completed", "expected 0 or 1, got '" + io::printable(cells[n_keys + 1], 20) + "'");
+    for (std::size_t j = n_keys + 3; j < cells.size(); ++j) {
+      const std::string& c = cells[j];
+      if (c.empty()) continue;
+      char* end = nullptr;
+      const double v = std::strtod(c.c_str(), &end);
+      if (end != c.c_str() + c.size() || !std::isfinite(v) || std::isspace(static_cast<unsigned char>(c[0])))
+        throw input::InputError(path, ln, names[j], "expected a finite number or nothing, got '" + io::printable(c, 30) + "'");
+    }
+    if (spec)
+      for (std::size_t j = 0; j < n_keys; ++j)
+        if (cells[1 + j] != spec->cases[static_cast<std::size_t>(k)][j])
+          throw input::InputError(path, ln, names[1 + j],
+                                  "case " + std::to_string(k) + " has " + names[1 + j] + " = '" + io::printable(cells[1 + j], 30) +
+                                      "' where this study has '" + io::printable(spec->cases[static_cast<std::size_t>(k)][j], 30) + "'");
+    const auto [it, fresh] = rows.emplace(k, TableRow{lines[i], ln, cells[n_keys + 1] == "1"});
+    if (!fresh)
+      throw input::InputError(path, ln, "case", "case " + std::to_string(k) + " twice (also at line " + std::to_string(it->second.line_no) + ")");
+  }
+  return rows;
 }
 
 }  // namespace
 
 StudyOutcome run_study(const StudySpec& spec, const StudyOptions& opt) {
   if (opt.shards < 1 || opt.shard < 1 || opt.shard > opt.shards) throw std::invalid_argument("shard K/N needs 1 <= K <= N");
-  fs::create_directories(opt.out);
+  io::make_directories(opt.out);
+  const FolderLock lock(opt.out);
   const std::string header = join(results_header(spec));
-  std::vector<std::size_t> todo;
+  const long n_cases = static_cast<long>(spec.cases.size());
   StudyOutcome out;
   std::set<long> in_shard;
-  for (std::size_t k = 0; k < spec.cases.size(); ++k)
-    if (static_cast<int>(k % static_cast<std::size_t>(opt.shards)) == opt.shard - 1) in_shard.insert(static_cast<long>(k));
+  for (long k = 0; k < n_cases; ++k)
+    if (static_cast<int>(k % opt.shards) == opt.shard - 1) in_shard.insert(k);
   out.cases = static_cast<long>(in_shard.size());
-  const std::string csv_path = opt.out + "/results.csv";
-  std::set<long> done;
-  std::string kept;
-  if (opt.resume && fs::exists(csv_path)) {
-    const std::vector<std::string> lines = complete_lines(read_text(csv_path));
-    if (lines.empty() || lines[0] != header)
-      throw std::runtime_error(csv_path + ": not the results of this study (its header differs): --resume needs the same study");
-    kept = lines[0] + "\n";
-    for (std::size_t i = 1; i < lines.size(); ++i) {
-      const long k = case_of(lines[i]);
-      if (!in_shard.count(k)) throw std::runtime_error(csv_path + ": case " + std::to_string(k) + " is not in this shard");
-      if (!done.insert(k).second) throw std::runtime_error(csv_path + ": case " + std::to_string(k) + " twice");
-      kept += lines[i] + "\n";
+  const std::string csv_path = opt.out + "/results.csv", json_path = opt.out + "/study.json";
+  const StudyIdentity id = identity(spec);
+  const std::string shard_words = "shard " + std::to_string(opt.shard) + "/" + std::to_string(opt.shards);
+  std::map<long, TableRow> kept;
+  std::string old_header;
+  if (opt.resume && io::path_exists(csv_path)) {
+    if (!io::path_exists(json_path))
+      throw input::InputError(csv_path, 0, "", "no study.json beside it: --resume cannot tell which study these rows belong to "
+                                               "(run without --resume to start again)");
+    check_same_study(json_path, id, "--resume");
+    kept = read_results(csv_path, io::read_input_file(csv_path, "results table", io::kMaxResultsFileBytes), &old_header, &header,
+                        spec.keys.size(), n_cases, &spec);
+    for (const auto& [k, row] : kept)
+      if (!in_shard.count(k))
+        throw input::InputError(csv_path, row.line_no, "case", "case " + std::to_string(k) + " is not in " + shard_words +
+                                                                   " (the rows of another shard: give each shard its own --out folder)");
+  } else if (io::path_exists(csv_path) && io::path_exists(json_path)) {
+    // Without --resume the folder's table is replaced, unless it holds another
+    // shard's rows of this same study (two shards sharing one folder).
+    bool same = false;
+    try {
+      check_same_study(json_path, id, "--resume");
+      same = true;
+    } catch (const input::InputError&) {
     }
-  } else {
-    kept = header + "\n";
+    if (same) {
+      std::map<long, TableRow> old;
+      try {
+        old = read_results(csv_path, io::read_input_file(csv_path, "results table", io::kMaxResultsFileBytes), &old_header, &header,
+                           spec.keys.size(), n_cases, &spec);
+      } catch (const input::InputError&) {
+      }
+      for (const auto& [k, row] : old)
+        if (!in_shard.count(k))
+          throw std::runtime_error(csv_path + ": holds case " + std::to_string(k) + ", which is not in " + shard_words +
+                                   ": another shard's rows of this study (give each shard its own --out folder, or remove the table)");
+    }
+  }
+  // Kept: completed rows, and failed ones with keep_failed; the rest run again.
+  std::vector<std::size_t> todo;
+  long max_kept = -1;
+  for (auto it = kept.begin(); it != kept.end();) {
+    if (!it->second.completed && !opt.keep_failed) {
+      it = kept.erase(it);
+      continue;
+    }
+    if (!it->second.completed) ++out.kept_failed;
+    max_kept = std::max(max_kept, it->first);
+    ++it;
   }
   for (long k : in_shard)
-    if (!done.count(k)) todo.push_back(static_cast<std::size_t>(k));
-  out.skipped = static_cast<long>(done.size());
-  {
-    io::OutputFile sj(opt.out + "/study.json");
-    sj << study_json(spec);
-    sj.close();
-  }
-  io::OutputFile csv(csv_path);  // rewritten: the kept rows, then each new row in case order
-  csv << kept;
-  csv.flush();
+    if (!kept.count(k)) todo.push_back(static_cast<std::size_t>(k));
+  out.skipped = static_cast<long>(kept.size());
+  out.failed = out.kept_failed;
+  // The table stays in case order when every new case comes after every kept one;
+  // otherwise (failed cases re-run) it is rewritten in case order at the end.
+  const bool in_order = todo.empty() || static_cast<long>(todo.front()) > max_kept;
+  std::map<long, std::string> table;
+  if (!in_order)
+    for (const auto& [k, row] : kept) table.emplace(k, row.line);
+  io::write_file(json_path, study_json(spec));
+  io::OutputFile csv(csv_path);  // a new file: the kept rows, published whole, then each new row in case order
+  csv << header << '\n';
+  for (const auto& [k, row] : kept) csv << row.line << '\n';
+  csv.publish();
   // Workers take the next case; rows are written in case order as soon as every row
-  // before them is done (the file is always a prefix of the table).
+  // before them is done (the new rows are always a prefix of the cases to do).
   std::vector<std::optional<std::string>> rows(todo.size());
   std::size_t next_write = 0;
   std::atomic<std::size_t> next_case{0};
+  std::atomic<bool> halt{false};  // set by the first failed write: no new case starts
   std::mutex mu;
   long finished = 0;
   std::exception_ptr write_error;
   auto worker = [&] {
     while (true) {
-      if (opt.stop && opt.stop->load()) return;
+      if ((opt.stop && opt.stop->load()) || halt.load()) return;
       const std::size_t p = next_case.fetch_add(1);
       if (p >= todo.size()) return;
-      bool completed = false;
-      std::string row = run_case(spec, todo[p], opt.stop, &completed);
-      std::lock_guard<std::mutex> lock(mu);
+      bool completed = false, interrupted = false;
+      std::string row = run_case(spec, todo[p], opt.stop, &completed, &interrupted);
+      if (interrupted) return;  // no row: the case did not end by itself (a resume runs it)
+      std::lock_guard<std::mutex> lock_rows(mu);
       rows[p] = std::move(row);
       ++finished;
       if (!completed) ++out.failed;
-      try {
-        while (next_write < rows.size() && rows[next_write]) {
-          csv << *rows[next_write] << '\n';
-          rows[next_write].reset();
-          ++next_write;
+      if (!write_error) {
+        try {
+          while (next_write < rows.size() && rows[next_write]) {
+            csv << *rows[next_write] << '\n';
+            if (!in_order) table.emplace(static_cast<long>(todo[next_write]), std::move(*rows[next_write]));
+            rows[next_write].reset();
+            ++next_write;
+          }
+          csv.flush();
+        } catch (...) {
+          write_error = std::current_exception();
+          halt = true;
         }
-        csv.flush();
-      } catch (...) {
-        if (!write_error) write_error = std::current_exception();
       }
       if (opt.progress) opt.progress(finished, static_cast<long>(todo.size()), static_cast<long>(todo[p]), completed);
     }
@@ -451,8 +675,22 @@ StudyOutcome run_study(const StudySpec& spec, const StudyOptions& opt) {
   for (int j = 1; j < jobs; ++j) threads.emplace_back(worker);
   worker();
   for (auto& t : threads) t.join();
-  if (write_error) std::rethrow_exception(write_error);
+  if (write_error) {
+    try {
+      std::rethrow_exception(write_error);
+    } catch (const io::WriteError& e) {
+      throw io::WriteError(e.path(), std::string(e.what()).substr(std::string("cannot write ").size() + e.path().size() + 2) +
+                                         "; the study stopped there: results.csv holds the " + std::to_string(out.skipped) +
+                                         " kept rows and the " + std::to_string(next_write) + " new rows written before");
+    }
+  }
   csv.close();
+  if (!in_order) {
+    io::OutputFile sorted(csv_path);  // the same rows in case order, replacing the table whole
+    sorted << header << '\n';
+    for (const auto& [k, line] : table) sorted << line << '\n';
+    sorted.close();
+  }
   out.ran = finished;
   out.interrupted = next_write < rows.size();
   return out;
@@ -460,42 +698,61 @@ StudyOutcome run_study(const StudySpec& spec, const StudyOptions& opt) {
 
 void merge_studies(const std::vector<std::string>& dirs, const std::string& out) {
   if (dirs.empty()) throw std::invalid_argument("study merge: no shard folders");
-  std::string sjson, header;
-  std::map<long, std::string> rows;
+  std::string sjson, header, first_header;
+  long cases = 0;
+  std::size_t n_keys = 0;
+  std::map<long, std::pair<std::string, std::string>> rows;  // case -> {line, folder}
   for (const auto& d : dirs) {
     const std::string sj = d + "/study.json", rc = d + "/results.csv";
-    if (!fs::exists(sj) || !fs::exists(rc)) throw std::runtime_error(d + ": no study.json and results.csv (not a study's folder)");
-    const std::string j = read_text(sj);
-    if (sjson.empty()) sjson = j;
-    else if (j != sjson) throw std::runtime_error(d + "/study.json: a different study from " + dirs.front());
-    const std::vector<std::string> lines = complete_lines(read_text(rc));
-    if (lines.empty()) throw std::runtime_error(rc + ": empty");
-    if (header.empty()) header = lines[0];
-    else if (lines[0] != header) throw std::runtime_error(rc + ": its header differs from " + dirs.front() + "/results.csv");
-    for (std::size_t i = 1; i < lines.size(); ++i) {
-      const long k = case_of(lines[i]);
-      if (!rows.emplace(k, lines[i]).second) throw std::runtime_error(rc + ": case " + std::to_string(k) + " is in two shards");
+    if (!io::path_exists(sj) || !io::path_exists(rc))
+      throw input::InputError(d, 0, "", "no study.json and results.csv (not a study's folder)");
+    std::string j;
+    const auto fields = read_study_json(sj, &j);
+    if (sjson.empty()) {
+      sjson = j;
+      const auto c = fields.find("cases");
+      long long n = 0;
+      try {
+        if (c == fields.end() || c->second.kind != report::JsonField::Kind::Number) throw io::ParseError("");
+        n = io::parse_integer(c->second.text, 1, kMaxStudyCases, "cases");
+      } catch (const io::ParseError&) {
+        throw input::InputError(sj, c == fields.end() ? 0 : c->second.line, "cases",
+                                "expected the study's case count, an integer from 1 to " + std::to_string(kMaxStudyCases) +
+                                    (c == fields.end() ? std::string(", and there is none") : ", got '" + io::printable(c->second.text, 30) + "'"));
+      }
+      cases = static_cast<long>(n);
+      const auto k = fields.find("keys");
+      if (k == fields.end() || k->second.kind != report::JsonField::Kind::Array)
+        throw input::InputError(sj, 0, "keys", "expected the list of the study's varied keys");
+      n_keys = k->second.elements.size();
+    } else if (j != sjson) {
+      throw input::InputError(sj, 0, "", "a different study from " + dirs.front() + "/study.json");
+    }
+    const std::map<long, TableRow> got = read_results(rc, io::read_input_file(rc, "results table", io::kMaxResultsFileBytes), &header,
+                                                      first_header.empty() ? nullptr : &first_header, n_keys, cases, nullptr);
+    if (first_header.empty()) first_header = header;
+    for (const auto& [k, row] : got) {
+      const auto [it, fresh] = rows.emplace(k, std::make_pair(row.line, d));
+      if (!fresh)
+        throw input::InputError(rc, row.line_no, "case", "case " + std::to_string(k) + " is also in " + it->second.second + " (shards overlap)");
     }
   }
-  // the case count from study.json ("cases": N)
-  const std::size_t at = sjson.find("\"cases\":");
-  const long cases = at == std::string::npos ? -1 : std::stol(sjson.substr(at + 8));
   std::vector<long> missing;
-  for (long k = 0; k < cases; ++k)
+  for (long k = 0; k < cases && missing.size() <= 10; ++k)
     if (!rows.count(k)) missing.push_back(k);
   if (!missing.empty()) {
+    const long n_missing = cases - static_cast<long>(rows.size());
     std::string list;
     for (std::size_t i = 0; i < std::min<std::size_t>(missing.size(), 10); ++i) list += (i ? ", " : "") + std::to_string(missing[i]);
-    throw std::runtime_error("study merge: " + std::to_string(missing.size()) + " of " + std::to_string(cases) +
-                             " cases have no row (" + list + (missing.size() > 10 ? ", ..." : "") + "): a shard is missing or unfinished");
+    throw std::runtime_error("study merge: " + std::to_string(n_missing) + " of " + std::to_string(cases) + " cases have no row (" + list +
+                             (n_missing > 10 ? ", ..." : "") + "): a shard is missing or unfinished");
   }
-  fs::create_directories(out);
-  io::OutputFile sj(out + "/study.json");
-  sj << sjson;
-  sj.close();
+  io::make_directories(out);
+  const FolderLock lock(out);
+  io::write_file(out + "/study.json", sjson);
   io::OutputFile csv(out + "/results.csv");
-  csv << header << '\n';
-  for (const auto& [k, line] : rows) csv << line << '\n';
+  csv << first_header << '\n';
+  for (const auto& [k, line] : rows) csv << line.first << '\n';
   csv.close();
 }
 

@@ -38,6 +38,9 @@ struct StudySpec {
   /// ("drive.supply_pressure_psig", "position_loop.kp_1_s", ...): their values, from
   /// the first case's scenario (the sources stay in summary.json and --describe).
   std::vector<std::string> setting_columns;
+  /// SHA-256 of the first case's tabulated profiles (kind: table command and wind,
+  /// their times and values): a table file's contents define the cases too.
+  std::string tables_sha256;
 };
 
 /// A study file's `scenario` key, resolved against the study file's folder.
@@ -56,7 +59,11 @@ struct StudyOptions {
   std::string out;          ///< the output folder (created)
   int jobs = 1;             ///< parallel threads
   int shard = 1, shards = 1;  ///< run the cases k with k % shards == shard - 1 (1-based shard)
-  bool resume = false;      ///< skip the cases whose row DIR/results.csv already holds
+  /// Keep the rows DIR/results.csv already holds (refused when DIR/study.json says
+  /// they are of another study: another study file, scenario, model, set: or --set,
+  /// grid or table): completed cases are kept, interrupted and failed ones re-run.
+  bool resume = false;
+  bool keep_failed = false;  ///< with resume: keep failed rows too (they count as failed)
   const std::atomic<bool>* stop = nullptr;  ///< set (e.g. by Ctrl-C): no new case starts, running ones stop
   /// Called after each case (from the worker thread, serialized): done, total, case index, completed.
   std::function<void(long, long, long, bool)> progress;
@@ -64,7 +71,8 @@ struct StudyOptions {
 
 struct StudyOutcome {
   long cases = 0;    ///< in this shard
-  long ran = 0, skipped = 0, failed = 0;
+  long ran = 0, skipped = 0, failed = 0;  ///< failed: cases run now that failed, and failed rows kept
+  long kept_failed = 0;                   ///< of the skipped, rows kept with completed 0 (keep_failed)
   bool interrupted = false;
 };
 
@@ -74,18 +82,24 @@ struct StudyOutcome {
 std::vector<std::string> results_header(const StudySpec& spec);
 
 /// Runs the cases of the shard and writes OUT/results.csv (rows in case order, each
-/// flushed as soon as the ones before it are done) and OUT/study.json. A case that
-/// fails (its scenario rejects the values, or the run stops) is a row with
-/// completed 0 and the reason; the others run on.
+/// flushed as soon as the ones before it are done; a resumed table is rewritten in
+/// case order at the end) and OUT/study.json. A case that fails (its scenario
+/// rejects the values, or the run stops) is a row with completed 0 and the reason;
+/// the others run on. A case stopped by options.stop has no row (a resume runs it).
+/// The folder is locked (OUT/.lock) while the study writes; a folder that holds
+/// another shard's rows of the same study is refused. The first failed write stops
+/// the study (WriteError, with what results.csv kept).
 StudyOutcome run_study(const StudySpec& spec, const StudyOptions& options);
 
 /// Joins the results of shards (folders of run_study) into OUT: the table a single
-/// run gives, study.json as a single run writes it. Throws std::runtime_error when
-/// the shards are of different studies, overlap, or leave cases out.
+/// run gives, study.json as a single run writes it. Throws input::InputError (the
+/// file and line) when a folder's study.json or results.csv is unusable, of another
+/// study, or overlaps another shard, and std::runtime_error when cases are missing.
 void merge_studies(const std::vector<std::string>& dirs, const std::string& out);
 
 /// The study.json text of a study (the study, the tool version, the scenario's and
-/// the model's SHA-256, the keys, the case count).
+/// the model's SHA-256, the keys, the case count, and the SHA-256 of each part that
+/// defines the cases with definition_sha256 over them all).
 std::string study_json(const StudySpec& spec);
 
 }  // namespace antservo::studies

@@ -9,7 +9,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "io/input_file.hpp"
 #include "io/output_file.hpp"
+#include "io/text.hpp"
 #include "report/json_writer.hpp"
 #include "simulation/scenario.hpp"
 
@@ -20,41 +22,13 @@ namespace {
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 const char* const kCtKey = "machine.countertorque_pressure";
 
+/// A file of a study's folder: regular, bounded (io::read_input_file), an
+/// InputError (exit 3) naming it when it cannot be used.
 std::string read_text(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw std::runtime_error(path + ": cannot be read (not a study's folder?)");
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
+  return io::read_input_file(path, "study folder's file (not a study's folder?)", io::kMaxResultsFileBytes);
 }
 
-std::vector<std::string> split_csv(const std::string& line) {
-  std::vector<std::string> cells;
-  std::string cell;
-  bool q = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (q) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-        cell += '"';
-        ++i;
-      } else if (c == '"') {
-        q = false;
-      } else {
-        cell += c;
-      }
-    } else if (c == '"') {
-      q = true;
-    } else if (c == ',') {
-      cells.push_back(cell);
-      cell.clear();
-    } else {
-      cell += c;
-    }
-  }
-  cells.push_back(cell);
-  return cells;
-}
+std::vector<std::string> split_csv(const std::string& line) { return io::split_csv_line(line); }
 
 /// A string field of study.json ("kind": "grid").
 std::string json_string(const std::string& js, const std::string& key) {

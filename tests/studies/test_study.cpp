@@ -139,6 +139,7 @@ TEST(Study, SameTableForAnyJobsBySharedAndMergedAndAfterAResume) {
     std::getline(in, line);
     out << line.substr(0, 10);  // no newline: dropped on resume
   }
+  fs::copy_file(d + "/j1/study.json", rd + "/study.json");  // the folder's description, as the run wrote it
   auto ro = options(rd, 2);
   ro.resume = true;
   const auto r = studies::run_study(spec, ro);
