@@ -53,5 +53,23 @@ if "$exe" study "$work/bad.yaml" --slurm --shards 2 --wait --out "$work/bad" > "
   fail "a study with a failing case: --slurm --wait exited 0"
 fi
 grep -q "countertorque_pressure" "$work/bad/results.csv" || fail "the failing case's reason is not in the merged table"
-echo "ok: 6 cases through 3 Slurm shards equal the --jobs run; a failing task makes --wait exit non-zero"
-rm -rf "$work/local" "$work/slurm" "$work/bad"
+# Hostile values (issue 19): a space and a '%' in --out (Slurm expands '%' in
+# --output), a study file whose name holds a newline and a shell line, and a
+# partition that tries to add sbatch options. Nothing runs that the study did not
+# ask for; the odd folder works like any other.
+odd="$work/out dir %a 50%"
+"$exe" study "$work/study.yaml" --slurm --shards 2 --wait --out "$odd" > "$work/odd.log" 2>&1 ||
+  fail "--out with a space and '%': $(cat "$work/odd.log"; ls "$odd/slurm" 2>&1)"
+diff <(strip "$work/local/results.csv") <(strip "$odd/results.csv") > /dev/null || fail "the odd folder's table differs"
+ls "$odd/slurm/task-1.log" > /dev/null 2>&1 || fail "the task log is not at its literal name (the '%' was expanded): $(ls "$odd/slurm")"
+nl_name="st"$'\n'"touch PWNED"$'\n'"#.yaml"  # the job's folder is the submitting one: $work
+cp "$work/study.yaml" "$work/$nl_name"
+(cd "$work" && "$exe" study "$nl_name" --slurm --shards 2 --wait --out "$work/nl" > "$work/nl.log" 2>&1) ||
+  fail "a study name with a newline: $(cat "$work/nl.log"; cat "$work/nl/slurm/"*.log 2>/dev/null)"
+[ -e "$work/PWNED" ] && fail "a newline in the study file's name ran a shell line on the node"
+if "$exe" study "$work/study.yaml" --slurm --shards 2 --out "$work/part" --partition "debug --export=ALL,BASH_ENV=$work/x" > "$work/part.log" 2>&1; then
+  fail "--partition with sbatch options was accepted"
+fi
+grep -q -- "--partition expects a Slurm partition name" "$work/part.log" || fail "--partition: $(cat "$work/part.log")"
+echo "ok: 6 cases through 3 Slurm shards equal the --jobs run; a failing task makes --wait exit non-zero; odd --out, a newline in the study name and a partition with options are safe"
+rm -rf "$work/local" "$work/slurm" "$work/bad" "$odd" "$work/nl"
