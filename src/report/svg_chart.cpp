@@ -56,6 +56,7 @@ struct Axis {
     std::vector<double> t;
     if (!(hi > lo) || !std::isfinite(lo) || !std::isfinite(hi)) return {lo, hi};
     if (log) {
+      if (!(lo > 0.0) || hi / lo > 1e306) return {lo, hi};
       const long e0 = static_cast<long>(std::floor(std::log10(lo))), e1 = static_cast<long>(std::ceil(std::log10(hi)));
       const long every = std::max(1L, (e1 - e0 + 11) / 12);  // a label every `every` decades
       for (long e = e0; e <= e1; ++e) {
@@ -102,7 +103,10 @@ Axis axis_of(const std::vector<double>& vals, bool log, const std::vector<double
   lo = std::max(lo, -1e306);
   hi = std::min(hi, 1e306);
   if (hi - lo <= 1e-9 * std::max(std::abs(lo), std::abs(hi))) hi = lo;
-  if (log && lo < 1e-300) lo = std::min(1e-300, hi);
+  if (log) {  // a log axis from 1e-300: below it (subnormals) halving reaches 0
+    lo = std::max(lo, 1e-300);
+    hi = std::max(hi, 1e-300);
+  }
   if (hi == lo) {
     const double d = lo == 0.0 ? 1.0 : std::abs(lo) * 0.1;
     lo = log ? lo / 2.0 : lo - d;

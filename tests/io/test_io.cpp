@@ -6,6 +6,8 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
+#include <dirent.h>
 #include <fstream>
 #include <string>
 
@@ -14,6 +16,7 @@
 #include "io/text.hpp"
 #include "model/yaml_util.hpp"
 #include "report/gnuplot.hpp"
+#include "report/json_reader.hpp"
 #include "report/json_writer.hpp"
 
 using namespace antservo;
@@ -189,4 +192,170 @@ TEST(Gnuplot, MissingFolderAndEmptyColumnsAreHandled) {
   } catch (const report::PlotError& e) {
     EXPECT_NE(std::string(e.what()).find("nowhere/x.svg"), std::string::npos) << e.what();
   }
+}
+
+namespace {
+std::string slurp(const std::string& p) {
+  std::ifstream in(p);
+  return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+/// Names in `dir` that start with '.' and hold ".tmp-" (an OutputFile's temporaries).
+int temporaries_in(const std::string& dir) {
+  int n = 0;
+  if (DIR* d = ::opendir(dir.c_str())) {
+    while (const dirent* e = ::readdir(d)) n += std::string(e->d_name).find(".tmp-") != std::string::npos;
+    ::closedir(d);
+  }
+  return n;
+}
+}  // namespace
+
+// Issue 19: a write never lands through a planted link, never leaves half a file at
+// its name, and the old file stays whole until the new one is complete.
+TEST(OutputFile, NeverThroughALinkAndNeverHalfWritten) {
+  const std::string dir = scratch("atomic");
+  io::make_directories(dir);
+  const std::string victim = dir + "/victim.txt", link = dir + "/results.csv";
+  io::write_file(victim, "precious\n");
+  ASSERT_EQ(::symlink("victim.txt", link.c_str()), 0);
+  try {
+    io::OutputFile f(link);
+    ADD_FAILURE() << "a symbolic link was opened for writing";
+  } catch (const io::WriteError& e) {
+    EXPECT_NE(std::string(e.what()).find("symbolic link"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(io::write_file(link, "x"), io::WriteError);
+  EXPECT_EQ(slurp(victim), "precious\n");
+  // a dangling link is refused too (it would create its target)
+  const std::string dangling = dir + "/dangling.svg";
+  ASSERT_EQ(::symlink("elsewhere.svg", dangling.c_str()), 0);
+  EXPECT_THROW(io::write_file(dangling, "x"), io::WriteError);
+  EXPECT_FALSE(exists(dir + "/elsewhere.svg"));
+  // Atomic: the old text until close(), then the new text whole
+  const std::string f = dir + "/table.csv";
+  io::write_file(f, "old\n");
+  {
+    io::OutputFile out(f);
+    out << std::string(200000, 'n');
+    out.flush();
+    EXPECT_EQ(slurp(f), "old\n");
+    out.close();
+  }
+  EXPECT_EQ(slurp(f).size(), 200000u);
+  // a file given up (an exception before close) leaves the old one and no temporary
+  io::write_file(f, "old\n");
+  try {
+    io::OutputFile out(f);
+    out << "half";
+    throw std::runtime_error("the run failed");
+  } catch (const std::runtime_error&) {
+  }
+  EXPECT_EQ(slurp(f), "old\n");
+  // publish(): the kept part appears whole, later rows are appended to it
+  {
+    io::OutputFile out(f);
+    out << "header\nkept\n";
+    out.publish();
+    EXPECT_EQ(slurp(f), "header\nkept\n");
+    out << "new\n";
+    out.close();
+  }
+  EXPECT_EQ(slurp(f), "header\nkept\nnew\n");
+  // Streaming: at its name from the start
+  {
+    io::OutputFile out(dir + "/series.csv", io::OutputFile::Mode::Streaming);
+    out << "t\n";
+    out.flush();
+    EXPECT_EQ(slurp(dir + "/series.csv"), "t\n");
+    out.close();
+  }
+  EXPECT_EQ(temporaries_in(dir), 0);
+  // a device is written directly (no temporary beside /dev/null), through a link too
+  io::write_file("/dev/null", "discarded");
+  const std::string devlink = dir + "/null-link";
+  ASSERT_EQ(::symlink("/dev/null", devlink.c_str()), 0);
+  io::write_file(devlink, "discarded");
+  EXPECT_EQ(temporaries_in("/dev"), 0);
+}
+
+// Issue 19: the tables of lsim and of a scenario's kind: table. A first row is a
+// header only when none of its fields is a number; NUL bytes, a third column and
+// non-finite values are errors naming the line.
+TEST(TimeValueTable, HeaderOnlyWhenNoNumberAndEveryRowChecked) {
+  auto parse = [](const std::string& text) { return io::parse_time_value_table(text, "t.csv", 100); };
+  auto line_of = [&](const std::string& text) {
+    try {
+      parse(text);
+    } catch (const input::InputError& e) {
+      EXPECT_EQ(e.file(), "t.csv");
+      return e.line();
+    }
+    return -1;
+  };
+  EXPECT_EQ(parse("time_s,value\n0,1\n1,2\n").t.size(), 2u);
+  EXPECT_EQ(parse(" 0,1\n1,2\n").t.size(), 2u);  // a leading space: data, not a header
+  EXPECT_EQ(parse("# comment\n\n0,1\r\n1,2\r\n").v, (std::vector<double>{1, 2}));
+  EXPECT_EQ(line_of("nan,1\n1,2\n"), 1);  // a first row of numbers is data: nan is refused, not dropped
+  EXPECT_EQ(line_of("inf,0\n1,2\n"), 1);
+  EXPECT_EQ(line_of("0,nan\n1,2\n"), 1);
+  EXPECT_EQ(line_of("t,v\n0,1,junk\n"), 2);  // a third column
+  EXPECT_EQ(line_of("t,v\n0,1\n1\n"), 3);    // one column
+  EXPECT_EQ(line_of(std::string("t,v\n0,1\n1,2\0", 13) + "\n"), 3);  // a NUL byte
+  EXPECT_EQ(line_of("t,v\n0,garbage\n"), 2);
+  EXPECT_EQ(line_of("0,1\n0,2\n"), 2);  // times must increase
+  std::string many = "t,v\n";
+  for (int i = 0; i <= 100; ++i) many += std::to_string(i) + ",0\n";
+  EXPECT_EQ(line_of(many), 102);  // the 101st row is over the limit of 100
+}
+
+// Issue 19: study.json read back without recursion, strictly.
+TEST(JsonReader, TopLevelFieldsStrictAndBounded) {
+  const auto f = report::read_json_object("{\n  \"a\": \"x\\ny\\u00e9\",\n  \"n\": 12,\n  \"k\": [\"p\", \"q,r\"],\n  \"o\": {\"z\": [1, {\"w\": 2}]}\n}\n");
+  EXPECT_EQ(f.at("a").text, "x\ny\xc3\xa9");
+  EXPECT_EQ(f.at("n").kind, report::JsonField::Kind::Number);
+  EXPECT_EQ(f.at("n").text, "12");
+  EXPECT_EQ(f.at("k").elements, (std::vector<std::string>{"\"p\"", "\"q,r\""}));
+  EXPECT_EQ(f.at("o").kind, report::JsonField::Kind::Object);
+  EXPECT_EQ(f.at("n").line, 3);
+  auto line_of = [](const std::string& text) {
+    try {
+      report::read_json_object(text);
+    } catch (const report::JsonSyntaxError& e) {
+      return e.line();
+    }
+    return -1;
+  };
+  EXPECT_EQ(line_of("{\"a\": 1,\n\"a\": 2}"), 2);  // a field twice
+  EXPECT_EQ(line_of("{\"a\": 1} x"), 1);
+  EXPECT_EQ(line_of("{\"a\": \"\\q\"}"), 1);
+  EXPECT_EQ(line_of("{\"a\": [1, 2}"), 1);
+  EXPECT_EQ(line_of(""), 1);
+  // a million levels of nesting: an error or a value, never a stack overflow
+  const std::string deep = "{\"a\": " + std::string(1000000, '[') + std::string(1000000, ']') + "}";
+  EXPECT_EQ(report::read_json_object(deep).at("a").kind, report::JsonField::Kind::Array);
+  EXPECT_GT(line_of("{\"a\": " + std::string(1000000, '[') + "}"), 0);
+}
+
+// Issue 19: gnuplot takes a name starting with '|' (set output) or '<' (a data
+// file) as a command. Every name reaches it as an absolute path.
+TEST(Gnuplot, PipeNamesAreFilesNotCommands) {
+  const std::string dir = scratch("pipes");
+  io::make_directories(dir);
+  char old[4096];
+  ASSERT_NE(::getcwd(old, sizeof old), nullptr);
+  ASSERT_EQ(::chdir(dir.c_str()), 0);
+  const std::string csv = "<touch PWNED_DATA #.csv";
+  std::ofstream(csv) << "time_s,y\n0,1\n1,2\n";
+  report::write_timeseries_plot("|touch PWNED_OUT #.svg", "t", csv, {{"y", {{2, "y"}}, {}}});
+  report::BodeSeries b;
+  b.name = "b";
+  b.append(1.0, {1.0, 0.0});
+  b.append(10.0, {0.5, 0.1});
+  report::write_bode_plot("|touch PWNED_BODE #.svg", "t", {b});
+  report::write_pole_zero_map("|touch PWNED_PZ #.png", "t", {{"p", {{-1.0, 2.0}}, false}});
+  const bool out = exists("PWNED_OUT"), data = exists("PWNED_DATA"), bode = exists("PWNED_BODE"), pz = exists("PWNED_PZ");
+  const bool wrote = exists("|touch PWNED_OUT #.svg") && exists("|touch PWNED_PZ #.png");
+  ASSERT_EQ(::chdir(old), 0);
+  EXPECT_FALSE(out || data || bode || pz);
+  EXPECT_TRUE(wrote);  // the plots are files with those odd names
 }

@@ -35,3 +35,25 @@ TEST(SvgChart, TheLegendShowsEachSeriesMarker) {
   c.markers = false;
   EXPECT_EQ(count(antservo::report::svg_chart(c), "class=\"marker\""), 0u);
 }
+
+// Degenerate axes (issue 19): values that are adjacent doubles, a log axis down to
+// the smallest subnormal, and values at the ends of double's range each give a
+// bounded chart with finite coordinates (the tick loop once never ended on them).
+TEST(SvgChart, DegenerateAxesGiveABoundedChartWithFiniteCoordinates) {
+  using antservo::report::Chart;
+  using antservo::report::ChartSeries;
+  const double tiny = 5e-324, huge = 1e308;
+  const std::vector<std::pair<std::vector<double>, bool>> cases = {
+      {{0.1, 0.10000000000000002}, false}, {{1e16, 1e16 + 2}, false}, {{tiny, 1e-3}, true},
+      {{tiny, tiny}, true},                 {{-huge, huge}, false},    {{1e-300, 1e300}, true}};
+  for (const auto& [xs, log] : cases) {
+    Chart c;
+    c.x_log = log;
+    c.y_log = log;
+    c.series.push_back(ChartSeries{"s", xs, xs});
+    const std::string svg = antservo::report::svg_chart(c);
+    EXPECT_LT(svg.size(), 40000u) << xs[0];  // a handful of ticks, not one per ulp
+    EXPECT_EQ(svg.find("nan"), std::string::npos) << xs[0];
+    EXPECT_EQ(svg.find("inf"), std::string::npos) << xs[0];
+  }
+}
