@@ -231,6 +231,7 @@ int run_simulate(int argc, char** argv) {
   }
   int rc = res.completed ? kExitOk : kExitFailure;
   const bool plots = args.flags.count("--no-plot") == 0;
+  bool plots_failed = false;
   // Events for the plots, from the table: valve saturation entries and mesh openings
   // (a mesh's deflection inside its clearance band).
   std::vector<report::EventMark> events;
@@ -308,6 +309,7 @@ int run_simulate(int argc, char** argv) {
   } catch (const report::PlotError& e) {
     std::cerr << "antservo simulate: " << e.what() << "\n";
     rc = rc == kExitOk ? kExitFailure : rc;
+    plots_failed = true;
   }
   std::printf("%s: %s at t = %.3f s (%s); peak encoder error %.4g mdeg, peak pressure %.0f psig, %.3f s in saturation, "
               "%d backlash openings; %ld steps, %.3f s wall\n",
@@ -315,7 +317,8 @@ int run_simulate(int argc, char** argv) {
               sum.peak_encoder_error_mdeg, sum.peak_pressure_psig, sum.time_in_saturation_s, sum.backlash_openings, res.stats.steps,
               res.stats.wall_seconds);
   if (!res.completed) std::fprintf(stderr, "antservo simulate: %s\n", res.stop_reason.c_str());
-  if (plots) std::printf("written: %s, %s, plots in %s\n", csv_path.c_str(), json_path.c_str(), dir.c_str());
+  if (plots && plots_failed) std::printf("written: %s, %s (the plots failed: see the message above)\n", csv_path.c_str(), json_path.c_str());
+  else if (plots) std::printf("written: %s, %s, plots in %s\n", csv_path.c_str(), json_path.c_str(), dir.c_str());
   else std::printf("written: %s, %s (--no-plot)\n", csv_path.c_str(), json_path.c_str());
   return rc;
 }

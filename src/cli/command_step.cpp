@@ -51,12 +51,23 @@ const char* const kStepHelp =
     "  --plot FILE.svg      the three outputs against time (and the input)\n";
 
 constexpr long kMaxSamples = 1000000;
+constexpr double kMaxInputValue = 1e6;  ///< |u| of an lsim input, in the input's units
+constexpr double kMaxInputTime = 1e7;   ///< |t| of an lsim input, s (116 days)
 const char* const kOutputNames[3] = {"tachometer", "encoder", "autocollimator"};
 
 /// An lsim input file: time_s,value rows (io::parse_time_value_table); errors name file and line.
 void read_input_csv(const std::string& path, std::vector<double>& t, std::vector<double>& u) {
   io::TimeValueTable table = io::parse_time_value_table(io::read_input_file(path, "lsim input"), path, kMaxSamples);
   if (table.t.size() < 2) throw input::InputError(path, 0, "row", "expected at least two rows of time_s,value");
+  // bounded, so that every response stays a number (a value of 1e308 overflowed it)
+  for (std::size_t i = 0; i < table.t.size(); ++i) {
+    if (std::abs(table.v[i]) > kMaxInputValue)
+      throw input::InputError(path, 0, "value", "expected inputs within +-1e6 (row " + std::to_string(i + 1) + " of the data has " +
+                                                    report::JsonWriter::number(table.v[i]) + ")");
+    if (std::abs(table.t[i]) > kMaxInputTime)
+      throw input::InputError(path, 0, "time_s", "expected times within +-1e7 s (row " + std::to_string(i + 1) + " of the data has " +
+                                                     report::JsonWriter::number(table.t[i]) + ")");
+  }
   t = std::move(table.t);
   u = std::move(table.v);
 }

@@ -76,12 +76,14 @@ int main(int argc, char** argv) {
     return kExitUsage;
   }
   const std::string cmd = argv[1];
-  if (cmd == "-h" || cmd == "--help" || cmd == "help") {
-    std::cout << kHelp;
-    return kExitOk;
-  }
-  if (cmd == "--version") {
-    std::cout << "antservo 0.1.0\n";
+  if (cmd == "-h" || cmd == "--help" || cmd == "help" || cmd == "--version") {
+    std::cout << (cmd == "--version" ? std::string("antservo 0.1.0\n") : std::string(kHelp));
+    try {
+      antservo::io::check_stdout();  // the help into /dev/full is a failure too
+    } catch (const antservo::io::WriteError& e) {
+      std::cerr << "antservo: " << e.what() << "\n";
+      return kExitFailure;
+    }
     return kExitOk;
   }
   try {

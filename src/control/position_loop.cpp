@@ -22,6 +22,8 @@ model::ValidationIssues PositionLoopSettings::validate() const {
   check_range(out, "kp", kp, 0.0, 1e3, "position loop gain in 1/s");
   check_range(out, "ki", ki, 0.0, 1e3, "integral gain in 1/s^2");
   if (type == Type::PI && !(kp > 0.0)) out.push_back({"kp", model::value_text(kp), "a gain > 0 (1/s) for a PI loop"});
+  if (kp > 0.0 && kp < 1e-6)  // 1/kp, the loop's time constant, must stay a number
+    out.push_back({"kp", model::value_text(kp), "a gain of 0 or in [1e-6, 1e3] 1/s"});
   if (type == Type::P && ki != 0.0) out.push_back({"ki", model::value_text(ki), "no integral gain on a P loop (type: pi)"});
   check_range(out, "tracking_gain", tracking_gain, 0.0, 1e4, "back-calculation gain in 1/s (0: kp)");
   check_range(out, "rate_limit", rate_limit, 0.0, 1e5, "rate limit in motor rad/s (0: none)");

@@ -90,7 +90,7 @@ void JsonWriter::open(char bracket, bool array) {
     before_value();
   }
   os_ << bracket;
-  stack_.push_back({array});
+  stack_.push_back(Level{array, true, false, {}});
 }
 
 JsonWriter& JsonWriter::begin_object() {
@@ -125,12 +125,23 @@ JsonWriter& JsonWriter::key(const std::string& k) {
   Level& l = stack_.back();
   if (!l.first) os_ << ',';
   l.first = false;
+  l.key = k;
   os_ << '\n' << std::string(2 * stack_.size(), ' ') << escape(k) << ": ";
   after_key_ = true;
   return *this;
 }
 
+std::string JsonWriter::key_path() const {
+  std::string p;
+  for (const Level& l : stack_)
+    if (!l.array && !l.key.empty()) p += (p.empty() ? "" : ".") + l.key;
+  return p;
+}
+
 JsonWriter& JsonWriter::value(double v) {
+  if (!std::isfinite(v))  // the key says which figure of the run is not a number
+    throw std::domain_error("JSON cannot hold a non-finite number" +
+                            (key_path().empty() ? std::string() : " (at '" + key_path() + "': " + (std::isnan(v) ? "nan" : "inf") + ")"));
   const std::string s = number(v);
   before_value();
   os_ << s;

@@ -48,7 +48,10 @@ class JsonWriter {
     bool array;
     bool first = true;
     bool has_container = false;
+    std::string key;  ///< the key of the value being written in this object
   };
+  /// "a.b.c": the keys from the top to the value being written (for messages).
+  std::string key_path() const;
   std::ostream& os_;
   std::vector<Level> stack_;
   bool after_key_ = false;

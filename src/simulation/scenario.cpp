@@ -15,6 +15,11 @@ namespace antservo::simulation {
 using input::Document;
 
 namespace {
+
+/// The slowest mean wind a gust spectrum is generated for, m/s: below it the
+/// spectrum's length-over-speed scale leaves double's range (1e-300 m/s gave a
+/// non-finite state matrix).
+constexpr double kMinGustSpeed = 0.1;
 /// machine.position_loop: {type, sensor, kp, ki, anti_windup, tracking_gain,
 /// rate_limit (deg/s at the axis), accel_limit (deg/s^2), accel_tracking_rate (1/s),
 /// slew_threshold and track_threshold (deg)}; `to_motor` turns axis deg into motor rad.
@@ -258,7 +263,8 @@ Profile read_profile(const Document& doc, const YAML::Node& n, const std::string
     if (!(p.gust.turbulence_intensity >= 0.0 && p.gust.turbulence_intensity <= 1.0))
       doc.fail(path + ".turbulence_intensity", n["turbulence_intensity"], "expected an intensity in [0, 1], got " + n["turbulence_intensity"].Scalar());
     p.gust.mean_speed = positive("mean_speed");
-    if (p.gust.mean_speed > 100.0) doc.fail(path + ".mean_speed", n["mean_speed"], "expected a mean wind speed in (0, 100] m/s");
+    if (!(p.gust.mean_speed >= kMinGustSpeed && p.gust.mean_speed <= 100.0))
+      doc.fail(path + ".mean_speed", n["mean_speed"], "expected a mean wind speed in [0.1, 100] m/s");
     if (YAML::Node sp = n["spectrum"]; sp.IsDefined()) {
       const std::string v = doc.string(sp, path + ".spectrum");
       if (v != "davenport" && v != "kaimal") doc.fail(path + ".spectrum", sp, "expected davenport or kaimal, got '" + v + "'");
@@ -665,7 +671,7 @@ model::ValidationIssues Profile::validate(const std::string& path, const Profile
     case Kind::Gust:
       value_ok("mean", gust.mean);
       check_range(out, path + ".turbulence_intensity", gust.turbulence_intensity, 0.0, 1.0, "turbulence intensity");
-      check_range(out, path + ".mean_speed", gust.mean_speed, 0.0, 100.0, "mean wind speed in m/s", true);
+      check_range(out, path + ".mean_speed", gust.mean_speed, kMinGustSpeed, 100.0, "mean wind speed in m/s");
       check_range(out, path + ".length_scale", gust.length_scale, 0.0, 1e4, "integral length in m", true);
       check_range(out, path + ".max_frequency_hz", gust.max_frequency, 0.0, 100.0, "frequency in Hz", true);
       break;
@@ -719,7 +725,9 @@ model::ValidationIssues Scenario::validate() const {
   if (position_command && !(machine.position_loop.kp > 0.0))
     out.push_back({"machine.position_loop.kp", model::value_text(machine.position_loop.kp), "a position gain > 0 (1/s) for a position command"});
   for (auto& i : command.validate("command", position_command ? ProfileLimits{1e4, "deg"} : ProfileLimits{10.0, "deg/s"})) out.push_back(i);
-  for (auto& i : wind.validate("wind", ProfileLimits{1e10, "N-m"})) out.push_back(i);
+  // 1e9 N-m at the axis: 100 m/s on a 70-m dish gives C_T q A D = 0.1 * 6000 Pa * 3850 m^2 * 70 m,
+  // about 1.6e8 N-m; beyond 1e9 the drive's figures leave double's range
+  for (auto& i : wind.validate("wind", ProfileLimits{1e9, "N-m"})) out.push_back(i);
   for (auto& i : simulation.validate()) out.push_back(i);
   return out;
 }

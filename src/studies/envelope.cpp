@@ -80,7 +80,8 @@ EnvelopeSpec parse_envelope(const std::string& text, const std::string& path, co
     s.thresholds = doc.number_list(t, "envelope.thresholds");
     if (s.thresholds.empty() || s.thresholds.size() > 10) doc.fail("envelope.thresholds", t, "expected 1 to 10 thresholds");
     for (double v : s.thresholds)
-      if (!(v > 0.0 && v < 10.0)) doc.fail("envelope.thresholds", t, "expected thresholds in (0, 10) (relative deviations)");
+      if (!(v >= 1e-6 && v < 10.0))  // below 1e-6 the deviation is the integrator's tolerance, not the machine's
+        doc.fail("envelope.thresholds", t, "expected thresholds in [1e-6, 10) (relative deviations), got " + report::JsonWriter::number(v));
   }
   s.base = study_overrides(doc, overrides);
   // the scenario with the smallest amplitude must load and have the step the input names

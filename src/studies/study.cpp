@@ -362,6 +362,10 @@ StudySpec parse_study(const std::string& text, const std::string& path, const st
       s.cases.push_back(std::move(row));
     }
   }
+  if (s.kind == "countertorque" && std::find(s.keys.begin(), s.keys.end(), "machine.countertorque_pressure") == s.keys.end())
+    doc.fail(g.IsDefined() ? "grid" : "cases", g.IsDefined() ? g : c,
+             "a kind: countertorque study varies machine.countertorque_pressure (its answer is the smallest P_ct that keeps "
+             "every mesh closed); add it to the " + std::string(g.IsDefined() ? "grid" : "cases"));
   s.base = study_overrides(doc, overrides);
   // The first case must load: a misspelt key or a bad value fails here, before any run.
   const simulation::Scenario first = simulation::load_scenario(s.scenario, case_overrides(s, 0));
