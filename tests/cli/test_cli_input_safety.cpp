@@ -7,7 +7,11 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <string>
+#include <vector>
 
 #include "cli/cli_helpers.hpp"
 
@@ -295,4 +299,119 @@ TEST(CliExports, LinearizeNamesItsStatesFromTheStateTable) {
   for (const char* k : {"lin.StateName = {'q bullgear', 'q mode 1'", "lin.InputName = {'rate_command_motor_rad_s', 'wind_torque_motor_Nm'}",
                         "lin.x0 = [", "lin.u0 = [", "'OutputName', lin.OutputName", "B_wind = lin.B(:, 2)"})
     EXPECT_TRUE(contains(o.stdout_text, k)) << k;
+}
+
+namespace {
+/// `antservo ARGS` run in `dir` (for the default output folders, relative to it).
+CliRun run_in(const std::string& dir, const std::string& args) {
+  const std::string cmd = "cd '" + dir + "' && " + std::string(ANTSERVO_EXE) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, out};
+}
+}  // namespace
+
+// Issue 19: output names that gnuplot would run as commands ('|' for set output, '<'
+// for a data file), whatever command passes them on.
+TEST(CliSafety, PipeNamesReachNoCommand) {
+  const std::string dir = tmp_dir() + "/pipes";
+  ::mkdir(dir.c_str(), 0755);
+  std::ofstream(dir + "/s.yaml") << kScenario;
+  for (const std::string& args : {std::string("linear dsn70m-elevation --plot '|touch PWNED #.svg'"),
+                                  std::string("freqresp dsn70m-elevation --loop closed --plot '|touch PWNED #.png'"),
+                                  std::string("simulate s.yaml --out '<touch PWNED #'"),
+                                  std::string("simulate s.yaml --out '|touch PWNED #'")}) {
+    const CliRun r = run_in(dir, args);
+    EXPECT_EQ(r.code, 0) << args << ": " << r.out;
+    EXPECT_FALSE(exists(dir + "/PWNED")) << args;
+  }
+  EXPECT_TRUE(exists(dir + "/|touch PWNED #.svg"));  // a file with that odd name
+}
+
+// Issue 19: a study file named "...yaml" or "..yaml" writes inside out/, never beside
+// or above it.
+TEST(CliSafety, StudyDefaultFolderStaysInsideOut) {
+  const std::string dir = tmp_dir() + "/dots";
+  ::mkdir(dir.c_str(), 0755);
+  std::ofstream(dir + "/s.yaml") << kScenario;
+  for (const char* name : {"...yaml", "..yaml"}) {
+    std::ofstream(dir + "/" + name) << "scenario: s.yaml\ngrid:\n  damping: [0.01]\n";
+    const CliRun r = run_in(dir, std::string("study ") + name + " --jobs 1");
+    EXPECT_EQ(r.code, 0) << r.out;
+    // the stem ("..", ".") after "study": one folder inside out/
+    EXPECT_TRUE(exists(dir + "/out/study" + std::filesystem::path(name).stem().string() + "/results.csv")) << r.out;
+    EXPECT_FALSE(exists(dir + "/results.csv"));
+    EXPECT_FALSE(exists(dir + "/out/results.csv"));
+  }
+}
+
+// Issue 19: command-line values and input files that were taken leniently.
+TEST(CliSafety, LenientValuesAndFilesAreRefused) {
+  for (const char* shard : {"1x/2", "1.9/2", "+1/+2", "' 1/ 2'", "0/2", "3/2"}) {
+    const CliRun r = run(std::string("study ") + ANTSERVO_SOURCE_DIR + "/config/studies/slew-70m-elevation.yaml --shard " + shard +
+                         " --out " + tmp_dir() + "/never");
+    EXPECT_EQ(r.code, 2) << shard << r.out;
+    EXPECT_TRUE(contains(r.out, "--shard expects K/N")) << r.out;
+  }
+  const std::string sl = ANTSERVO_SOURCE_DIR + std::string("/config/studies/slew-70m-elevation.yaml");
+  CliRun r = run("study " + sl + " --slurm --out " + tmp_dir() + "/never --partition 'debug --export=ALL'");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_TRUE(contains(r.out, "--partition expects a Slurm partition name")) << r.out;
+  // validate --data: the one integer that wrapped, a FIFO, /dev/zero
+  std::string table = read(ANTSERVO_SOURCE_DIR + std::string("/validation/table6.yaml"));
+  const std::size_t at = table.find("modes: 3");
+  ASSERT_NE(at, std::string::npos);
+  for (const char* modes : {"modes: 4294967299", "modes: -1", "modes: 0"}) {
+    std::string t = table;
+    t.replace(at, 8, modes);
+    r = run("validate --quiet --data " + write_file("v.yaml", t));
+    EXPECT_EQ(r.code, 3) << modes << r.out;
+    EXPECT_TRUE(contains(r.out, ".modes': expected an integer")) << r.out;
+  }
+  const std::string fifo = tmp_dir() + "/v.fifo";
+  ::mkfifo(fifo.c_str(), 0644);
+  r = run("validate --data " + fifo);
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_TRUE(contains(r.out, "a FIFO")) << r.out;
+  r = run("validate --data /dev/zero");
+  EXPECT_EQ(r.code, 3) << r.out;
+  // lsim inputs: a first row that is data, a third column, a NUL byte, a huge value
+  const std::vector<std::pair<std::string, std::string>> inputs = {
+      {"nan,1\n1,2\n", ":1: key 'time_s'"},    {"inf,0\n1,2\n", ":1: key 'time_s'"}, {"t,v\n0,1,junk\n1,2\n", ":2:"},
+      {std::string("t,v\n0,1\0\n1,2\n", 12), ":2:"}, {"0,1\n1,1e308\n", "within +-1e6"}};
+  for (const auto& [text, part] : inputs) {
+    std::ofstream(tmp_dir() + "/in.csv", std::ios::binary) << text;
+    r = run("lsim dsn70m-elevation --format csv --input-file " + tmp_dir() + "/in.csv");
+    EXPECT_EQ(r.code, 3) << r.out;
+    EXPECT_TRUE(contains(r.out, part)) << part << ": " << r.out;
+  }
+  std::ofstream(tmp_dir() + "/in.csv") << " 0,1\n1,2\n";  // a leading space: the first row is data
+  r = run("lsim dsn70m-elevation --format csv --input-file " + tmp_dir() + "/in.csv");
+  EXPECT_EQ(r.code, 0) << r.out;
+  // --help into a full device
+  EXPECT_EQ(std::system((std::string(ANTSERVO_EXE) + " --help > /dev/full 2>/dev/null").c_str()) >> 8, 1);
+}
+
+// Issue 19: values within the old bounds that ended in "JSON cannot hold a
+// non-finite number" with no key: refused at load, naming the key.
+TEST(CliSafety, DegenerateNumbersAreRefusedAtTheirKey) {
+  const std::string pi = ANTSERVO_SOURCE_DIR + std::string("/config/scenarios/slew-70m-elevation-10deg-pi.yaml");
+  const std::string gust = ANTSERVO_SOURCE_DIR + std::string("/config/scenarios/tracking-70m-elevation-gust.yaml");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {pi + " --set machine.position_loop.kp=1e-320", "key 'machine.position_loop.kp'"},
+      {gust + " --set wind.mean_speed=1e-300", "key 'wind.mean_speed'"},
+      {gust + " --set wind.mean=1e10", "key 'wind.mean'"},
+  };
+  for (const auto& [args, part] : cases) {
+    const CliRun r = run("simulate " + args + " --no-plot --out " + tmp_dir() + "/never");
+    EXPECT_EQ(r.code, 3) << r.out;
+    EXPECT_TRUE(contains(r.out, part)) << r.out;
+  }
+  const std::string st = write_file("ct-study.yaml", "scenario: " + pi + "\nkind: countertorque\ngrid:\n  damping: [0.01]\n");
+  const CliRun r = run("study " + st + " --out " + tmp_dir() + "/never");
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_TRUE(contains(r.out, "varies machine.countertorque_pressure")) << r.out;
 }
