@@ -685,7 +685,9 @@ StudyOutcome run_study(const StudySpec& spec, const StudyOptions& opt) {
     } catch (const io::WriteError& e) {
       throw io::WriteError(e.path(), std::string(e.what()).substr(std::string("cannot write ").size() + e.path().size() + 2) +
                                          "; the study stopped there: results.csv holds the " + std::to_string(out.skipped) +
-                                         " kept rows and the " + std::to_string(next_write) + " new rows written before");
+                                         " kept rows and the " + std::to_string(next_write) + " new rows written before; " +
+                                         std::to_string(todo.size() - next_write) + " of the " + std::to_string(todo.size()) +
+                                         " cases to run have no row (--resume runs them)");
     }
   }
   csv.close();
@@ -698,6 +700,11 @@ StudyOutcome run_study(const StudySpec& spec, const StudyOptions& opt) {
   out.ran = finished;
   out.interrupted = next_write < rows.size();
   return out;
+}
+
+std::size_t check_results_table(const std::string& path, const std::string& text, std::size_t n_keys, long cases) {
+  std::string header;
+  return read_results(path, text, &header, nullptr, n_keys, cases, nullptr).size();
 }
 
 void merge_studies(const std::vector<std::string>& dirs, const std::string& out) {

@@ -97,6 +97,13 @@ StudyOutcome run_study(const StudySpec& spec, const StudyOptions& options);
 /// study, or overlaps another shard, and std::runtime_error when cases are missing.
 void merge_studies(const std::vector<std::string>& dirs, const std::string& out);
 
+/// Checks the text of a results table (`path` names it) as --resume and merge do:
+/// the header's field count in every row, case numbers in [0, cases) once each,
+/// completed 0 or 1, numbers where numbers go (after the `n_keys` key columns and
+/// the reason). Returns the number of rows; a problem is an input::InputError
+/// naming the file, the line and the column.
+std::size_t check_results_table(const std::string& path, const std::string& text, std::size_t n_keys, long cases);
+
 /// The study.json text of a study (the study, the tool version, the scenario's and
 /// the model's SHA-256, the keys, the case count, and the SHA-256 of each part that
 /// defines the cases with definition_sha256 over them all).
