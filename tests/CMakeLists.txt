@@ -70,3 +70,9 @@ set_tests_properties(StudyReport.OpensInHeadlessChromiumWithEveryPlot PROPERTIES
 add_test(NAME Package.InstallFindPackagePkgConfigAddSubdirectory
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/package/test_package.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} "${ANTSERVO_SANITIZE}")
 set_tests_properties(Package.InstallFindPackagePkgConfigAddSubdirectory PROPERTIES TIMEOUT 900)
+
+# Every writer against a planted symbolic link and every reader against a FIFO and
+# /dev/zero (issue 19).
+add_test(NAME CliSafety.WritersNeverFollowLinksReadersRefuseFifosAndDevices
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/test_links_and_fifos.sh $<TARGET_FILE:antservo> ${PROJECT_SOURCE_DIR})
+set_tests_properties(CliSafety.WritersNeverFollowLinksReadersRefuseFifosAndDevices PROPERTIES TIMEOUT 300)

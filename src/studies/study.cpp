@@ -685,7 +685,7 @@ StudyOutcome run_study(const StudySpec& spec, const StudyOptions& opt) {
     } catch (const io::WriteError& e) {
       throw io::WriteError(e.path(), std::string(e.what()).substr(std::string("cannot write ").size() + e.path().size() + 2) +
                                          "; the study stopped there: results.csv holds the " + std::to_string(out.skipped) +
-                                         " kept rows and the " + std::to_string(next_write) + " new rows written before; " +
+                                         " kept rows and up to " + std::to_string(next_write) + " new rows (a row cut short is dropped by --resume); " +
                                          std::to_string(todo.size() - next_write) + " of the " + std::to_string(todo.size()) +
                                          " cases to run have no row (--resume runs them)");
     }

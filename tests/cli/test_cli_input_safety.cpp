@@ -415,3 +415,28 @@ TEST(CliSafety, DegenerateNumbersAreRefusedAtTheirKey) {
   EXPECT_EQ(r.code, 3) << r.out;
   EXPECT_TRUE(contains(r.out, "varies machine.countertorque_pressure")) << r.out;
 }
+
+// Issue 19: the first failed write stops a study (a full disk here is a file size
+// limit: ulimit -f, with SIGXFSZ ignored so that write(2) fails with EFBIG), and the
+// message says what the table kept and how many cases have no row.
+TEST(CliSafety, TheFirstFailedWriteStopsTheStudy) {
+  const std::string dir = tmp_dir() + "/full";
+  ::mkdir(dir.c_str(), 0755);
+  std::ofstream(dir + "/s.yaml") << kScenario;
+  std::ofstream(dir + "/many.yaml") << "scenario: s.yaml\ngrid:\n  damping: {from: 0.001, to: 0.01, count: 40}\n";
+  // 12 KiB: study.json and about eight rows of 1.4 kB
+  const std::string cmd = "cd '" + dir + "' && bash -c \"trap '' XFSZ; ulimit -f 12; exec " + std::string(ANTSERVO_EXE) +
+                          " study many.yaml --jobs 1 --out fz\" 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  const int status = pclose(p);
+  EXPECT_EQ(WEXITSTATUS(status), 1) << out;
+  EXPECT_TRUE(contains(out, "cannot write fz/results.csv: File too large")) << out;
+  const std::size_t at = out.find(" of the 40 cases to run have no row");
+  ASSERT_NE(at, std::string::npos) << out;
+  const int not_run = std::atoi(out.substr(out.rfind(' ', at - 1) + 1).c_str());
+  EXPECT_GE(not_run, 25) << out;  // measured: 31 (the study stopped at the ninth row)
+  EXPECT_FALSE(contains(out, "written:")) << out;
+}
