@@ -11,6 +11,8 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include "cli/cli_helpers.hpp"
@@ -439,4 +441,41 @@ TEST(CliSafety, TheFirstFailedWriteStopsTheStudy) {
   const int not_run = std::atoi(out.substr(out.rfind(' ', at - 1) + 1).c_str());
   EXPECT_GE(not_run, 25) << out;  // measured: 31 (the study stopped at the ninth row)
   EXPECT_FALSE(contains(out, "written:")) << out;
+}
+
+// Issue 19: what sbatch prints is data. A fake sbatch (first in PATH) records its
+// arguments and prints a job id with a shell command in it, or a warning line
+// before the id: the study refuses both, runs nothing, and every value reached
+// sbatch as one argument.
+TEST(CliSafety, SbatchOutputIsParsedStrictlyAndValuesAreArguments) {
+  const std::string dir = tmp_dir() + "/fake-sbatch";
+  ::mkdir(dir.c_str(), 0755);
+  std::ofstream(dir + "/s.yaml") << kScenario;
+  std::ofstream(dir + "/st.yaml") << "scenario: s.yaml\ngrid:\n  damping: [0.01, 0.02]\n";
+  auto with_sbatch = [&](const std::string& prints) {
+    std::ofstream(dir + "/sbatch") << "#!/bin/bash\nfor a in \"$@\"; do printf '%s\\n' \"$a\"; done > '" << dir
+                                   << "/sbatch-args'\n" << prints << "\n";
+    ::chmod((dir + "/sbatch").c_str(), 0755);
+    const std::string cmd = "cd '" + dir + "' && PATH='" + dir + "':$PATH " + std::string(ANTSERVO_EXE) +
+                            " study st.yaml --slurm --shards 2 --out 'o dir %a' 2>&1";
+    FILE* p = popen(cmd.c_str(), "r");
+    std::string out;
+    char buf[4096];
+    while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+    const int status = pclose(p);
+    return std::make_pair(WEXITSTATUS(status), out);
+  };
+  auto [code, out] = with_sbatch("echo '4242 $(touch PWNED)'");
+  EXPECT_EQ(code, 1) << out;
+  EXPECT_TRUE(contains(out, "printed no job id")) << out;
+  EXPECT_FALSE(exists(dir + "/PWNED"));
+  std::tie(code, out) = with_sbatch("echo 'sbatch: warning: something'; echo 4242");
+  EXPECT_EQ(code, 1) << out;
+  std::tie(code, out) = with_sbatch("echo 'sbatch: warning on stderr' >&2; echo '4242;cluster'");
+  EXPECT_EQ(code, 0) << out;  // the id and its cluster; warnings on stderr apart
+  EXPECT_TRUE(contains(out, "merge job 4242 (afterany:4242)")) << out;
+  // the merge job's arguments, one per line: the dependency and the log with '%' escaped
+  const std::string args = read(dir + "/sbatch-args");
+  EXPECT_TRUE(contains(args, "\n--dependency=afterany:4242\n")) << args;
+  EXPECT_TRUE(contains(args, "/o dir %%a/slurm/merge.log\n")) << args;
 }
