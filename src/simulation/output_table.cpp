@@ -1,5 +1,7 @@
 #include "simulation/output_table.hpp"
 
+#include <cmath>
+
 #include <ostream>
 #include <stdexcept>
 
@@ -77,7 +79,11 @@ std::vector<SummaryField> make_fields() {
   using K = SummaryField::Kind;
   using S = RunSummary;
   // A field of the summary as the table's getter: a number, a count, a flag or an optional number.
-  auto number = [](auto S::*m) { return [m](const S& s) { return std::optional<double>(s.*m); }; };
+  // A figure that is not a number (a line's stored energy below the oil's vapour
+  // pressure, during cavitation) is written as null (an empty cell), never as nan.
+  auto number = [](auto S::*m) {
+    return [m](const S& s) { return std::isfinite(s.*m) ? std::optional<double>(s.*m) : std::nullopt; };
+  };
   auto flag = [](bool S::*m) { return [m](const S& s) { return std::optional<double>(s.*m ? 1.0 : 0.0); }; };
   auto optional = [](std::optional<double> S::*m) { return [m](const S& s) { return s.*m; }; };
   return {
