@@ -54,7 +54,7 @@ struct Profile {
   double derivative(double t) const;  ///< d/dt, analytic (per second; a step's jump is not included)
   /// Every broken rule, fields under `path` ("command", "wind"): finite values within
   /// the limits (a rate command within +-10 deg/s, a position within +-1e4 deg, wind
-  /// within +-1e10 N-m at the axis), times in [0, 1e6] s, sine frequency (0, 1e4] Hz,
+  /// within +-1e9 N-m at the axis), times in [0, 1e6] s, sine frequency (0, 1e4] Hz,
   /// slew rate (0, 1e3] deg/s and acceleration (0, 1e4] deg/s^2, a table of 1 to
   /// kMaxTableRows rows with increasing times.
   model::ValidationIssues validate(const std::string& path, const ProfileLimits& limits) const;
