@@ -4,7 +4,7 @@
 #  - fuzz_replay_<target>: the same code with a plain main() that replays the seed
 #    corpus and the regression corpus under a per-input time limit, in every build
 #    with tests, as the ctest fuzz.regression.<target>.
-set(ANTSERVO_FUZZ_TARGETS model_loader scenario_loader overrides cli_values study_loader study_tables time_value_table)
+set(ANTSERVO_FUZZ_TARGETS model_loader scenario_loader overrides cli_values study_loader study_tables time_value_table slurm_scripts)
 set(ANTSERVO_FUZZ_TIME_LIMIT 20 CACHE STRING "Seconds allowed per replayed fuzz input")
 
 foreach(t IN LISTS ANTSERVO_FUZZ_TARGETS)

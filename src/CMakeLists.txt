@@ -119,6 +119,7 @@ add_library(antservo_cli STATIC
   cli/command_step.cpp
   cli/command_diagram.cpp
   cli/command_validate.cpp
+  cli/slurm_scripts.cpp
 )
 target_link_libraries(antservo_cli PUBLIC antservo_linear antservo_physics)
 

@@ -19,6 +19,7 @@
 
 #include "cli/arguments.hpp"
 #include "cli/commands.hpp"
+#include "cli/slurm_scripts.hpp"
 #include "io/output_file.hpp"
 #include "io/text.hpp"
 #include "model/yaml_util.hpp"
@@ -82,20 +83,6 @@ std::string self_path() {
   return buf;
 }
 
-std::string quoted(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-/// A path for a Slurm filename pattern (--output): '%' written as "%%", so Slurm
-/// does not expand it (the tasks could not open their log otherwise).
-std::string slurm_literal(const std::string& s) {
-  std::string o;
-  for (char c : s) o += c == '%' ? std::string("%%") : std::string(1, c);
-  return o;
-}
-
 /// Runs a program with `argv` (no shell: every argument is passed as it is) and
 /// returns its standard output; its standard error goes to `*err`.
 std::string run_capture(const std::vector<std::string>& argv, int* status, std::string* err) {
@@ -154,63 +141,27 @@ std::string run_capture(const std::vector<std::string>& argv, int* status, std::
   return out;
 }
 
-/// The job id in `sbatch --parsable`'s output: "ID" or "ID;CLUSTER" on its one line,
-/// digits only for the id; anything else is an error quoting what sbatch printed.
-std::string parse_job_id(const std::string& out, const std::string& err, const char* what) {
-  std::string line = out;
-  while (!line.empty() && (line.back() == '\n' || line.back() == '\r' || line.back() == ' ')) line.pop_back();
-  const std::string id = line.substr(0, line.find(';'));
-  const bool ok = !id.empty() && id.size() <= 18 && id.find_first_not_of("0123456789") == std::string::npos &&
-                  line.find('\n') == std::string::npos &&
-                  (line.size() == id.size() || line.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_-",
-                                                                      id.size() + 1) == std::string::npos);
-  if (!ok)
-    throw std::runtime_error(std::string("sbatch of the ") + what + " printed no job id ('ID' or 'ID;CLUSTER' with --parsable): '" +
-                             io::printable(line, 200) + "'" + (err.empty() ? "" : "; its messages: " + io::printable(err, 300)));
-  return id;
-}
-
-/// A Slurm partition (or a comma-separated list of them): the characters of a name.
-void check_partition(const std::string& p) {
-  if (p.empty() || p.size() > 200 ||
-      p.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_.,-") != std::string::npos || p[0] == '-')
-    throw UsageError("--partition expects a Slurm partition name or a comma-separated list of names (letters, digits, _ . , -), got '" +
-                     io::printable(p) + "'");
-}
-
 int run_slurm(const Arguments& args, const studies::StudySpec& spec) {
   if (!args.has("--out")) throw UsageError("--slurm needs --out DIR (a folder every node sees)");
   const int shards = args.get_int("--shards", 4, 1, 10000);
   const std::string partition = args.single("--partition", "");
-  if (args.has("--partition")) check_partition(partition);
+  if (args.has("--partition"))
+    if (const std::string problem = partition_problem(partition); !problem.empty()) throw UsageError("--partition " + problem);
   const std::string dir = fs::absolute(output_path_option(args, "--out", "")).lexically_normal().string();
   make_directories(dir + "/slurm");
-  const std::string exe = self_path(), study = fs::absolute(spec.file).string();
-  std::string sets;
-  for (const auto& o : set_overrides(args)) sets += " --set " + quoted(o.key + "=" + o.value);
+  SlurmScriptInputs in;
+  in.dir = dir;
+  in.exe = self_path();
+  in.study = fs::absolute(spec.file).string();
+  in.shards = shards;
+  for (const auto& o : set_overrides(args)) in.sets.push_back(o.key + "=" + o.value);
+  const SlurmScripts scripts = slurm_scripts(in);
   // Every value reaches sbatch as its own argument (no shell, no #SBATCH line to
   // split into words); the scripts hold only quoted values and fixed text.
   std::vector<std::string> common = {"sbatch", "--parsable"};
   if (!partition.empty()) common.push_back("--partition=" + partition);
-  {
-    io::OutputFile t(dir + "/slurm/task.sh");
-    t << "#!/bin/bash\n# One shard of the study " << quoted(io::printable(spec.file, 400))
-      << " (written by antservo study --slurm, submitted with --array=1-" << shards << ").\n"
-      << "k=${SLURM_ARRAY_TASK_ID}\nmkdir -p " << quoted(dir) << "/shard-$k\n"
-      << quoted(exe) << " study " << quoted(study) << " --shard $k/" << shards << " --jobs 1 --resume --out " << quoted(dir)
-      << "/shard-$k" << sets << "\nrc=$?\necho $rc > " << quoted(dir) << "/shard-$k/exit\nexit $rc\n";
-    t.close();
-  }
-  {
-    io::OutputFile m(dir + "/slurm/merge.sh");
-    m << "#!/bin/bash\n# Joins the shards into " << quoted(dir) << "/results.csv; fails if any shard did.\n"
-      << "dirs=()\nfor k in $(seq 1 " << shards << "); do dirs+=(" << quoted(dir) << "/shard-$k); done\n"
-      << quoted(exe) << " study merge \"${dirs[@]}\" --out " << quoted(dir) << " || exit 1\n"
-      << "for k in $(seq 1 " << shards << "); do\n"
-      << "  rc=$(cat " << quoted(dir) << "/shard-$k/exit 2>/dev/null || echo missing)\n"
-      << "  if [ \"$rc\" != 0 ]; then echo \"shard $k: exit $rc\" >&2; exit 1; fi\ndone\n";
-    m.close();
-  }
+  io::write_file(dir + "/slurm/task.sh", scripts.task);
+  io::write_file(dir + "/slurm/merge.sh", scripts.merge);
   int status = 0;
   std::string err;
   std::vector<std::string> task_cmd = common;
