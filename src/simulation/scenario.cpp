@@ -147,16 +147,7 @@ double Profile::derivative(double x) const {
       const std::size_t j = static_cast<std::size_t>(it - t.begin());
       return (v[j] - v[j - 1]) / (t[j] - t[j - 1]);
     }
-    case Kind::Gust: {
-      const auto& g = gust_series;
-      if (g.v.size() < 2) return 0.0;
-      const double P = g.period();
-      double r = std::fmod(x, P);
-      if (r < 0.0) r += P;
-      std::size_t j = static_cast<std::size_t>(r / g.dt);
-      if (j >= g.v.size()) j = g.v.size() - 1;
-      return (g.v[(j + 1) % g.v.size()] - g.v[j]) / g.dt;
-    }
+    case Kind::Gust: return gust_series.rate(x);
     case Kind::Slew: {
       const double d = std::abs(distance), sgn = distance < 0 ? -1.0 : 1.0;
       const SlewShape sh = slew_shape(d, max_rate, max_accel);

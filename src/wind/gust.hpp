@@ -17,8 +17,16 @@
 // Deodatis, "Simulation of stochastic processes by spectral representation", Appl.
 // Mech. Rev. 44(4), 1991): a sum of cosines at f_k = k df with amplitudes
 // sqrt(2 S_T(f_k) df) and independent uniform random phases from a seeded
-// generator, summed by an inverse FFT on a uniform grid (period N dt, longer than
-// the run), to max_frequency; the profile interpolates it linearly.
+// generator, summed by an inverse FFT on a uniform grid, to max_frequency.
+//
+// One seed is one realization of unbounded length, whatever the run's duration: the
+// time line is cut into blocks of a fixed length P (kGustBlockSeconds rounded up to
+// a power of two of samples, so df = 1/P does not depend on the run), block j is
+// its own periodic series B_j (phases from the seed and j), and the wind is B_0 up to
+// P - c, then crosses over to B_1 during [P - c, P) with weights cos and sin of a
+// quarter turn (cos^2 + sin^2 = 1: the variance and the Gaussian law stay exactly
+// those of the components), and so on. So the first T seconds of a run are the same
+// for any duration >= T, and a run shorter than P - c sees B_0 alone.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -42,19 +50,35 @@ double speed_spectrum(const GustSpec& g, double f);
 /// One-sided torque spectrum S_T(f) = (2 T_mean / U)^2 S_u(f), (torque unit)^2 / Hz.
 double torque_spectrum(const GustSpec& g, double f);
 
+/// A block's length, s (before rounding up to a power of two of samples): long
+/// enough to resolve the Davenport spectrum's peak near U/1200 Hz (df = 1/655 s at
+/// the default 5 Hz), the crossover between blocks kGustCrossoverSeconds.
+constexpr double kGustBlockSeconds = 600.0;
+constexpr double kGustCrossoverSeconds = 60.0;
+
 struct GustSeries {
   double dt = 0.0;         ///< s
-  std::vector<double> v;   ///< torque at t = k dt, k = 0 .. n-1: one whole period n dt
-  double df = 0.0;         ///< the components' spacing 1 / (n dt), Hz
+  std::vector<double> v;   ///< torque at t = k dt, k = 0 .. n-1
+  double df = 0.0;         ///< the components' spacing 1 / P (P: a block's period), Hz
+  bool periodic = false;   ///< one block (period n dt), else a run's series held after its end
   double period() const { return static_cast<double>(v.size()) * dt; }
-  /// The series at time t (periodic, linear between samples).
+  /// The series at time t (linear between samples; periodic, or held after the end).
   double at(double t) const;
+  /// Its rate at time t (the slope of the sample interval holding t).
+  double rate(double t) const;
 };
-/// The torque series, mean plus the random part, periodic with a period n dt of at
-/// least `duration` s (n the next power of two: one whole period covers the run, and a
-/// run of one period after a transient sees every component whole). The grid step is
-/// 1 / (20 max_frequency); at most `max_points` samples, else std::invalid_argument
-/// naming the figures.
+
+/// The samples of a block: L = the power of two of samples at 1 / (20 max_frequency)
+/// that kGustBlockSeconds needs.
+std::size_t gust_block_samples(const GustSpec& g);
+
+/// Block j of the seed's realization: mean plus the random part, periodic with
+/// period `samples` dt (a power of two), df = 1 / (samples dt).
+GustSeries gust_block(const GustSpec& g, long j, std::size_t samples);
+
+/// The torque series of a run of `duration` s (the seed's realization, see above),
+/// sampled every 1 / (20 max_frequency) s to past the end. At most `max_points`
+/// samples in the series and in a block, else std::invalid_argument naming the figures.
 GustSeries gust_series(const GustSpec& g, double duration, std::size_t max_points = 1u << 22);
 
 /// In-place radix-2 complex FFT of (re, im), size a power of two; `inverse` without

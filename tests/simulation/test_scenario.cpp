@@ -216,3 +216,17 @@ TEST(Scenario, CsvTablesForCommandAndWind) {
   EXPECT_EQ(e.line(), 4);
   EXPECT_NE(std::string(e.what()).find("times must increase"), std::string::npos) << e.what();
 }
+
+// Issue 20: one seed is one wind, whatever the run's length. The shipped azimuth
+// gust scenario at 120 s and at 300 s gives the machine the same wind torque over
+// the first 120 s (bit for bit), so a 300 s run meets no peak that a 120 s run of
+// the same seed lacks in its window.
+TEST(Scenario, GustWindDoesNotDependOnTheRunLength) {
+  const std::string path = std::string(ANTSERVO_SOURCE_DIR) + "/config/scenarios/tracking-70m-azimuth-gust.yaml";
+  const Scenario a = load_scenario(path, {{"duration", "120"}, {"pointing.settle_time_s", "10"}});
+  const Scenario b = load_scenario(path, {{"duration", "300"}, {"pointing.settle_time_s", "10"}});
+  const auto ia = a.inputs(), ib = b.inputs();
+  int compared = 0;
+  for (double t = 0.0; t <= 120.0; t += 0.0137, ++compared) ASSERT_EQ(ia.wind_torque(t), ib.wind_torque(t)) << t;
+  EXPECT_GT(compared, 8000);
+}

@@ -10,6 +10,7 @@
 #include "simulation/run_summary.hpp"
 #include "simulation/scenario.hpp"
 #include "studies/pointing.hpp"
+#include "wind/gust.hpp"
 
 using namespace antservo;
 
@@ -33,7 +34,8 @@ TEST(Pointing, SimulatedRmsUnderAGustMatchesTheSpectralSum) {
                            "pointing: {settle_time_s: 100}\n"
                            "duration: 304.8\noutput_interval: 0.05\n";
     simulation::Scenario sc = simulation::load_scenario(path);
-    sc.wind.build_gust(204.7);  // one period of 2^12 samples at 50 ms: 204.8 s
+    // one block of the seed's realization, periodic: 2^12 samples at 50 ms, 204.8 s
+    sc.wind.gust_series = wind::gust_block(sc.wind.gust, 0, 4096);
     ASSERT_NEAR(sc.wind.gust_series.period(), 204.8, 1e-9);
     const auto params = simulation::machine_parameters(sc);
     const multibody::AxisMachine machine(params, sc.inputs());

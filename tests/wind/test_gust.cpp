@@ -3,6 +3,7 @@
 // the series within 10 % of the target over the band that matters.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -80,21 +81,34 @@ TEST(Gust, WelchPsdOfTheSeriesMatchesTheTargetWithinTenPercent) {
     g.seed = 7;
     const GustSeries s = gust_series(g, 20000.0);
     ASSERT_NEAR(s.dt, 0.025, 1e-15);
-    // Over its whole period (2^20 samples, 26 214 s) the variance is exactly that of
-    // the components (sum S_T(f_k) df) and the mean T_mean; the rms is 2 I T_mean less
-    // the spectrum's parts outside [df, 2 Hz].
+    // One block (2^15 samples, 819.2 s) is periodic, and over its period its variance
+    // is exactly that of its components (sum S_T(f_k) df) and its mean T_mean.
+    const GustSeries b = gust_block(g, 3, gust_block_samples(g));
+    ASSERT_EQ(b.v.size(), 32768u);
+    EXPECT_NEAR(b.df, s.df, 1e-15);
     double mean = 0.0, var = 0.0, target = 0.0;
-    for (double v : s.v) mean += v;
-    mean /= static_cast<double>(s.v.size());
-    for (double v : s.v) var += (v - mean) * (v - mean);
-    var /= static_cast<double>(s.v.size());
-    for (double f = s.df; f <= g.max_frequency; f += s.df) target += torque_spectrum(g, f) * s.df;
-    // measured: variance 5e-14 off the components' sum, mean 2e-8 N m off, rms 0.984 / 0.988 of 2 I T_mean
+    for (double v : b.v) mean += v;
+    mean /= static_cast<double>(b.v.size());
+    for (double v : b.v) var += (v - mean) * (v - mean);
+    var /= static_cast<double>(b.v.size());
+    for (double f = b.df; f <= g.max_frequency; f += b.df) target += torque_spectrum(g, f) * b.df;
+    // measured: variance 5e-14 off the components' sum, mean 1e-8 N m off
     EXPECT_NEAR(var / target, 1.0, 1e-12) << static_cast<int>(sp);
-    EXPECT_NEAR(std::sqrt(var) / (2.0 * 0.15 * 1e6), 1.0, 0.06) << static_cast<int>(sp);
     EXPECT_NEAR(mean, 1e6, 1e-12 * 2.0 * 0.15 * 1e6);
-    EXPECT_NEAR(s.period(), 26214.4, 1e-9);
-    EXPECT_NEAR(s.at(s.period() + 3.3), s.at(3.3), 1e-9 * 1e6);  // periodic
+    EXPECT_NEAR(b.at(b.period() + 3.3), b.at(3.3), 1e-9 * 1e6);  // periodic
+    // The run's series (25 blocks crossed over with cos/sin weights): its variance is
+    // the components' in expectation; over 20 000 s one sample of it scatters by a few
+    // percent (the lowest components re-drawn every 819 s).
+    double smean = 0.0, svar = 0.0;
+    for (double v : s.v) smean += v;
+    smean /= static_cast<double>(s.v.size());
+    for (double v : s.v) svar += (v - smean) * (v - smean);
+    svar /= static_cast<double>(s.v.size());
+    // measured: 1.0023 and 1.0057 of the components' variance (Davenport, Kaimal); the
+    // rms 0.985 and 0.961 of 2 I T_mean (the spectrum outside [df, 2 Hz] is missing)
+    EXPECT_NEAR(svar / target, 1.0, 0.05) << static_cast<int>(sp);
+    EXPECT_NEAR(std::sqrt(svar) / (2.0 * 0.15 * 1e6), 1.0, 0.06) << static_cast<int>(sp);
+    EXPECT_FALSE(s.periodic);
     const std::size_t nseg = 1u << 13;
     const std::vector<double> psd = welch(s.v, s.dt, nseg);
     const double fbin = 1.0 / (static_cast<double>(nseg) * s.dt);
@@ -127,6 +141,18 @@ TEST(Gust, SeededAndBounded) {
   g.seed = 4;
   EXPECT_NE(gust_series(g, 100.0).v, a.v);
   EXPECT_THROW(gust_series(g, 1e6, 1u << 22), std::invalid_argument);  // 1e8 samples: refused, not allocated
+  // One seed, one realization (issue 20): the first 120 s of a 300 s series are those
+  // of a 120 s series, bit for bit, and so are the first 1500 s of a 2500 s one
+  // (which crosses into blocks 1 to 3).
+  const GustSeries s120 = gust_series(g, 120.0), s300 = gust_series(g, 300.0);
+  ASSERT_LT(s120.v.size(), s300.v.size());
+  EXPECT_TRUE(std::equal(s120.v.begin(), s120.v.end() - 1, s300.v.begin()));
+  const GustSeries s1500 = gust_series(g, 1500.0), s2500 = gust_series(g, 2500.0);
+  EXPECT_TRUE(std::equal(s1500.v.begin(), s1500.v.end() - 1, s2500.v.begin()));
+  for (double t = 0.0; t <= 120.0; t += 0.37) EXPECT_EQ(s120.at(t), s300.at(t)) << t;
+  // past a block's end the series goes on (no repetition of block 0)
+  const double P = static_cast<double>(gust_block_samples(g)) * s2500.dt;
+  EXPECT_NE(s2500.at(P + 100.0), s2500.at(100.0));
   // the FFT against a direct sum on a small case
   std::vector<double> re = {1, 2, 0, -1, 3, 0.5, -2, 1}, im(8, 0.0);
   const std::vector<double> x = re;
