@@ -35,6 +35,26 @@ void RunSummarizer::add(const multibody::MachineSample& s) {
   if (!have_first_) {
     first_ = s;
     have_first_ = true;
+    for (int k = 0; k < 4; ++k) {
+      // the preloaded flank: the countertorque's side (the mesh torque's at the start without one)
+      const double ref = s.countertorque[k] != 0.0 ? s.countertorque[k] : s.mesh_torque[k];
+      mesh_sign_[k] = ref < 0.0 ? -1.0 : 1.0;
+      mesh_open_at_start_[k] = s.mesh_contact[k] == 0;
+      mesh_open_sampled_[k] = mesh_open_at_start_[k];
+    }
+  }
+  {
+    // the mesh metrics after the settling time (time open from the samples too, for
+    // the integrators that locate no events)
+    const double settle = sc_.metrics_settle_time;
+    for (int k = 0; k < 4; ++k) {
+      if (mesh_open_sampled_[k] && s.time > settle) mesh_open_time_sampled_[k] += s.time - std::max(last_time_, settle);
+      mesh_open_sampled_[k] = s.mesh_contact[k] == 0;
+      if (s.time >= settle) {
+        mesh_margin_[k] = std::min(mesh_margin_[k], mesh_sign_[k] * s.mesh_torque[k]);
+        have_margin_ = true;
+      }
+    }
   }
   ++n_;
   const double enc = encoder_error_mdeg(s), ac = autocollimator_error_mdeg(s);
@@ -202,6 +222,38 @@ RunSummary RunSummarizer::finish(const SimulationResult& res) const {
   r.backlash_closings = res.stats.backlash_closings;
   r.control_mesh_openings = res.stats.control_mesh_openings;
   if (res.stats.first_backlash_opening >= 0.0) r.first_backlash_opening_s = res.stats.first_backlash_opening;
+  {
+    // time open per mesh from the located contact changes, clipped to [settle, end]
+    const double settle = sc_.metrics_settle_time, end = last_time_;
+    std::array<double, 4> open_time{}, open_since{};
+    std::array<bool, 4> open = mesh_open_at_start_, opened_after_settle{};
+    for (int k = 0; k < 4; ++k) open_since[k] = first_.time;
+    for (const auto& e : res.stats.mesh_events) {
+      const int k = e.mesh;
+      if (k < 0 || k > 3) continue;
+      if (e.opening && !open[k]) {
+        open[k] = true;
+        open_since[k] = e.time;
+        if (e.time >= settle) {
+          ++r.meshes_openings_after_settle;
+          opened_after_settle[k] = true;
+        }
+      } else if (!e.opening && open[k]) {
+        open[k] = false;
+        open_time[k] += std::max(0.0, e.time - std::max(open_since[k], settle));
+      }
+    }
+    for (int k = 0; k < 4; ++k) {
+      if (open[k]) open_time[k] += std::max(0.0, end - std::max(open_since[k], settle));
+      if (!res.stats.events_located) open_time[k] = mesh_open_time_sampled_[k];
+      r.meshes_time_open_s = std::max(r.meshes_time_open_s, open_time[k]);
+    }
+    if (have_margin_) {
+      double m = 1e300;
+      for (int k = 0; k < 4; ++k) m = std::min(m, opened_after_settle[k] || (open[k] && mesh_open_at_start_[k]) ? std::min(mesh_margin_[k], 0.0) : mesh_margin_[k]);
+      r.meshes_min_load_margin_Nm = m;
+    }
+  }
   r.events_located = res.stats.events_located;
 
   r.energy_residual_J = worst_residual_;

@@ -3,6 +3,7 @@
 // deg/s at the axis, psi, mA, J): accumulated sample by sample as the run goes, then
 // finished with the run's result (event counts, integrator statistics). Used by
 // `antservo simulate` (summary.json) and `antservo sweep` (one row per run).
+#include <array>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -31,6 +32,14 @@ struct RunSummary {
   int saturation_entries = 0, backlash_openings = 0, backlash_closings = 0;
   int control_mesh_openings = 0;  ///< the control-motor meshes' openings (0 without them)
   std::optional<double> first_backlash_opening_s;
+  /// The output meshes after metrics.settle_time_s (issue 20): the longest time any
+  /// one mesh was out of contact (between located openings and closings, s), the
+  /// smallest preload margin of any mesh (its torque on the preloaded flank, motor
+  /// N-m: T_ct -+ T_gear/4 while closed; sampled at the output rows and 0 or below once
+  /// it opened), and the openings counted after the settling time.
+  double meshes_time_open_s = 0.0;
+  std::optional<double> meshes_min_load_margin_Nm;
+  int meshes_openings_after_settle = 0;
   bool events_located = false;
   /// For a step input alone (a rate or position step, or a wind step, nothing else
   /// moving): the deviation from the linear model's response to the same step, by
@@ -126,6 +135,11 @@ class RunSummarizer {
   std::vector<double> encoder_angles_;  // motor rad, per sample (position commands)
   double command_end_ = 0.0, first_command_ = 0.0, peak_accel_ = 0.0, slew_mode_time_ = 0.0;
   bool prev_slewing_ = false;
+  std::array<double, 4> mesh_sign_{{1.0, 1.0, 1.0, 1.0}}, mesh_margin_{{1e300, 1e300, 1e300, 1e300}};
+  std::array<bool, 4> mesh_open_at_start_{};
+  bool have_margin_ = false;
+  std::array<bool, 4> mesh_open_sampled_{};
+  std::array<double, 4> mesh_open_time_sampled_{};
   double V_ct_ = 0.0, wind_peak_ = 0.0, ct_flow_sum_ = 0.0, mesh_load_sum_ = 0.0;
   double p_n_ = 0, p_enc2_ = 0, p_rf2_ = 0, p_enc_peak_ = 0, p_rf_peak_ = 0;  // pointing, after the settling time
 };

@@ -323,7 +323,7 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
   std::vector<input::Override> overrides, model_overrides;
   static const std::vector<std::string> scenario_keys = {"name", "model", "modes", "damping", "units", "machine", "drive", "command",
                                                          "wind", "duration", "output_interval", "tolerance", "integrator", "derivative",
-                                                         "pointing", "max_steps_per_second"};
+                                                         "pointing", "metrics", "max_steps_per_second"};
   for (const auto& o : all_overrides) {
     const std::string head = o.key.substr(0, o.key.find('.'));
     const auto& mk = model::model_file_keys();
@@ -340,7 +340,7 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
   const YAML::Node& root = doc.root();
   doc.reject_unknown_keys(root, "", {"name", "model", "modes", "damping", "units", "machine", "drive", "command",
                                      "wind", "duration", "output_interval", "tolerance", "integrator", "derivative", "pointing",
-                                     "max_steps_per_second"});
+                                     "metrics", "max_steps_per_second"});
   Scenario s;
   s.file = path;
   const std::string base = path.find('/') == std::string::npos ? "" : path.substr(0, path.rfind('/') + 1);
@@ -638,6 +638,14 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
     if (!(s.pointing_settle_time >= 0.0 && s.pointing_settle_time < s.simulation.duration))
       doc.fail("pointing.settle_time_s", t, "expected a time in [0, duration) s, got " + t.Scalar());
   }
+  if (YAML::Node mn = root["metrics"]; mn.IsDefined()) {  // {settle_time_s}: the mesh metrics count from here
+    doc.require_map(mn, "metrics");
+    doc.reject_unknown_keys(mn, "metrics", {"settle_time_s"});
+    YAML::Node t = doc.required(mn, "metrics", "settle_time_s");
+    s.metrics_settle_time = doc.number(t, "metrics.settle_time_s");
+    if (!(s.metrics_settle_time >= 0.0 && s.metrics_settle_time < s.simulation.duration))
+      doc.fail("metrics.settle_time_s", t, "expected a time in [0, duration) s, got " + t.Scalar());
+  }
   if (s.wind.kind == Profile::Kind::Gust) {  // now that the duration is known (and bounded)
     try {
       s.wind.build_gust(s.simulation.duration);
@@ -747,7 +755,7 @@ std::string scenario_key_unit(const std::string& key) {
       {"machine.position_loop.accel_tracking_rate", "1/s"}, {"machine.position_loop.slew_threshold", "deg"},
       {"machine.position_loop.track_threshold", "deg"}, {"command.distance", "deg"}, {"command.max_rate", "deg/s"},
       {"command.max_accel", "deg/s^2"}, {"wind.rate", "N-m/s at the axis"}, {"wind.mean_speed", "m/s"},
-      {"wind.length_scale", "m"}, {"wind.turbulence_intensity", "1"}, {"pointing.settle_time_s", "s"}};
+      {"wind.length_scale", "m"}, {"wind.turbulence_intensity", "1"}, {"pointing.settle_time_s", "s"}, {"metrics.settle_time_s", "s"}};
   for (const auto& [k, u] : exact)
     if (key == k) return u;
   if (ends("_pressure")) return "psi";

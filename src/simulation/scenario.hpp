@@ -73,6 +73,8 @@ struct Scenario {
   /// The summary's pointing block counts from this time on (scenario key
   /// pointing.settle_time_s), s: after the transient of a wind's start.
   double pointing_settle_time = 0.0;
+  /// The mesh metrics (summary meshes.*) count from here (metrics.settle_time_s), s.
+  double metrics_settle_time = 0.0;
   SimulationOptions simulation;
   /// Time functions at the motor shaft for the machine.
   multibody::MachineInputs inputs() const;

@@ -233,6 +233,8 @@ SimulationResult simulate(const multibody::AxisMachine& machine, const Simulatio
               if (res.stats.first_backlash_opening < 0) res.stats.first_backlash_opening = t;
             }
             if (r[j] > 0) ++res.stats.backlash_closings;
+            if (r[j] != 0 && res.stats.mesh_events.size() < SimulationStatistics::kMaxMeshEvents)
+              res.stats.mesh_events.push_back({t, table[j].index, r[j] < 0});
           } else if (table[j].kind == multibody::RootInfo::Kind::ControlMeshContact) {
             if (r[j] < 0) ++res.stats.control_mesh_openings;
             if (r[j] > 0) ++res.stats.control_mesh_closings;

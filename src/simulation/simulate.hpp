@@ -83,6 +83,15 @@ struct SimulationStatistics {
   int control_mesh_openings = 0, control_mesh_closings = 0;  ///< the control-motor meshes (machine.control_motor_mesh)
   int saturation_entries = 0;
   double first_backlash_opening = -1.0;  ///< s; -1: none
+  /// Each output mesh's located contact changes, in time order (at most
+  /// kMaxMeshEvents; the counts above go on past it).
+  struct MeshEvent {
+    double time;
+    int mesh;      ///< 0..3
+    bool opening;  ///< true: the mesh left contact; false: it closed on a flank
+  };
+  std::vector<MeshEvent> mesh_events;
+  static constexpr std::size_t kMaxMeshEvents = 1000000;
   /// true: the event counts are CVODE's located roots. false (Simbody's integrators,
   /// which locate no events here): they are counted from the output samples, so an
   /// opening and closing between two samples is missed and times are to one interval.
