@@ -196,6 +196,9 @@ int run_simulate(int argc, char** argv) {
       else w.value(*v);
     }
     for (std::size_t k = 0; k < open.size(); ++k) w.end_object();
+    w.key("warnings").begin_array();  // what the command asks that the machine cannot give
+    for (const auto& text : sum.warnings) w.value(text);
+    w.end_array();
     w.key("drive").begin_object();  // every derived drive number with its source (simulation/drive_figures.hpp)
     for (const auto& f : drive) {
       w.key(f.key).begin_object().field("value", f.value).field("source", f.source).end_object();
@@ -317,6 +320,7 @@ int run_simulate(int argc, char** argv) {
               sum.peak_encoder_error_mdeg, sum.peak_pressure_psig, sum.time_in_saturation_s, sum.backlash_openings, res.stats.steps,
               res.stats.wall_seconds);
   if (!res.completed) std::fprintf(stderr, "antservo simulate: %s\n", res.stop_reason.c_str());
+  for (const auto& text : sum.warnings) std::fprintf(stderr, "antservo simulate: warning: %s\n", text.c_str());
   if (plots && plots_failed) std::printf("written: %s, %s (the plots failed: see the message above)\n", csv_path.c_str(), json_path.c_str());
   else if (plots) std::printf("written: %s, %s, plots in %s\n", csv_path.c_str(), json_path.c_str(), dir.c_str());
   else std::printf("written: %s, %s (--no-plot)\n", csv_path.c_str(), json_path.c_str());

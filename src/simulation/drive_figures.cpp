@@ -1,6 +1,9 @@
 #include "simulation/drive_figures.hpp"
 
 #include <cmath>
+#include <string>
+#include <cstdio>
+#include <algorithm>
 
 #include "hydraulics/countertorque_circuit.hpp"
 #include "model/units.hpp"
@@ -141,6 +144,38 @@ std::vector<DriveFigure> position_loop_figures(const multibody::MachineParameter
                                                                  : key + "accel_tracking_rate)"});
   }
   return f;
+}
+
+std::vector<std::string> command_warnings(const Scenario& sc, const multibody::MachineParameters& p) {
+  std::vector<std::string> out;
+  const double to_axis_deg = units::kRadToDeg / p.gear_ratio;
+  const auto fmt = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.3g", v);
+    return std::string(b);
+  };
+  const double T = sc.simulation.duration;
+  double peak_rate = 0.0;  // axis deg/s
+  for (int i = 0; i <= 20000; ++i) {
+    const double t = T * i / 20000.0;
+    peak_rate = std::max(peak_rate, std::abs(sc.position_command ? sc.command.derivative(t) : sc.command(t)));
+  }
+  const double drive_rate = sc.drive.max_motor_rate * to_axis_deg;
+  const std::string what = sc.position_command ? "the position command moves at up to " : "the rate command asks up to ";
+  if (peak_rate > drive_rate * (1.0 + 1e-9))
+    out.push_back(what + fmt(peak_rate) + " deg/s, more than the drive passes at rated current with no load (" + fmt(drive_rate) +
+                  " deg/s, drive.max_rate_deg_s): the axis cannot follow the command");
+  const auto& l = p.options.position_loop;
+  if (sc.position_command && l.position_loop()) {
+    if (l.rate_limit > 0.0 && peak_rate > l.rate_limit * to_axis_deg * (1.0 + 1e-9))
+      out.push_back("the position command moves at up to " + fmt(peak_rate) + " deg/s, more than the position loop's rate limit (" +
+                    fmt(l.rate_limit * to_axis_deg) + " deg/s, machine.position_loop.rate_limit): the loop cannot follow it");
+    if (l.accel_limit > 0.0 && sc.command.kind == Profile::Kind::Slew && sc.command.max_accel > l.accel_limit * to_axis_deg * (1.0 + 1e-9))
+      out.push_back("the slew accelerates at " + fmt(sc.command.max_accel) + " deg/s^2 (command.max_accel), more than the position loop's "
+                    "acceleration limit (" + fmt(l.accel_limit * to_axis_deg) +
+                    " deg/s^2, machine.position_loop.accel_limit): the loop lags the trajectory, and the overshoot includes that lag");
+  }
+  return out;
 }
 
 }  // namespace antservo::simulation

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "simulation/scenario.hpp"
+
 #include "hydraulics/calibration.hpp"
 #include "multibody/axis_machine.hpp"
 
@@ -24,5 +26,13 @@ std::vector<DriveFigure> drive_figures(const hydraulics::DriveDesign& design, co
 /// each with its source (the scenario's key, or the default and why). Empty without
 /// a position loop or limits. Written into summary.json's "position_loop" block.
 std::vector<DriveFigure> position_loop_figures(const multibody::MachineParameters& p);
+
+/// What the scenario's command asks that the machine cannot give (issue 20), each a
+/// sentence with the figures and the keys: a position trajectory faster than the
+/// position loop's rate limit or accelerating harder than its acceleration limit,
+/// or a rate (commanded, or a position trajectory's) above the drive's at rated
+/// current with no load. Empty when the command can be followed. The command is
+/// sampled at 20 000 points over the run (the slew's acceleration is its own).
+std::vector<std::string> command_warnings(const Scenario& sc, const multibody::MachineParameters& p);
 
 }  // namespace antservo::simulation

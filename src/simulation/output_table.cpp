@@ -106,6 +106,7 @@ std::vector<SummaryField> make_fields() {
       {"meshes.time_open_s", K::Number, number(&S::meshes_time_open_s)},
       {"meshes.min_load_margin_Nm", K::OptionalNumber, optional(&S::meshes_min_load_margin_Nm)},
       {"meshes.openings_after_settle", K::Integer, number(&S::meshes_openings_after_settle)},
+      {"warnings_count", K::Integer, number(&S::warnings_count)},
       {"stayed_linear", K::Boolean, [](const S& s) { return s.stayed_linear ? std::optional<double>(*s.stayed_linear ? 1.0 : 0.0) : std::nullopt; }},
       {"linearity.deviation_tachometer", K::OptionalNumber, optional(&S::linear_deviation_tachometer)},
       {"linearity.deviation_encoder", K::OptionalNumber, optional(&S::linear_deviation_encoder)},

@@ -1,5 +1,7 @@
 #include "simulation/run_summary.hpp"
 
+#include "simulation/drive_figures.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -13,7 +15,8 @@ RunSummarizer::RunSummarizer(const Scenario& scenario, const multibody::MachineP
       to_mdeg_(units::kRadToMdeg / params.gear_ratio),
       current_limit_(params.drive.valve.current_limit),
       line_(params.drive.line),
-      V_ct_(multibody::countertorque_displacement(params)) {}
+      V_ct_(multibody::countertorque_displacement(params)),
+      warnings_(command_warnings(scenario, params)) {}
 
 double RunSummarizer::encoder_error_mdeg(const multibody::MachineSample& s) const {
   return (s.position_command - s.encoder_angle) * to_mdeg_;
@@ -134,6 +137,8 @@ RunSummary RunSummarizer::finish(const SimulationResult& res) const {
     r.mean_supply_kW = T > 0.0 ? r.supply_J / T * 1e-3 : 0.0;
     r.heat_kW = T > 0.0 ? (b.hydraulic_losses() - a.hydraulic_losses()) / T * 1e-3 : 0.0;
   }
+  r.warnings = warnings_;
+  r.warnings_count = static_cast<int>(warnings_.size());
   r.cavitation_time_s = cavitation_;
   r.check_valve_flow_time_s = check_flow_;
   r.relief_time_s = relief_;

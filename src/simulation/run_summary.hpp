@@ -5,6 +5,7 @@
 // `antservo simulate` (summary.json) and `antservo sweep` (one row per run).
 #include <array>
 #include <optional>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -38,6 +39,9 @@ struct RunSummary {
   /// N-m: T_ct -+ T_gear/4 while closed; sampled at the output rows and 0 or below once
   /// it opened), and the openings counted after the settling time.
   double meshes_time_open_s = 0.0;
+  /// What the command asks that the machine cannot give (simulation::command_warnings).
+  std::vector<std::string> warnings;
+  int warnings_count = 0;
   std::optional<double> meshes_min_load_margin_Nm;
   int meshes_openings_after_settle = 0;
   bool events_located = false;
@@ -141,6 +145,7 @@ class RunSummarizer {
   std::array<bool, 4> mesh_open_sampled_{};
   std::array<double, 4> mesh_open_time_sampled_{};
   double V_ct_ = 0.0, wind_peak_ = 0.0, ct_flow_sum_ = 0.0, mesh_load_sum_ = 0.0;
+  std::vector<std::string> warnings_;  ///< command_warnings, at construction
   double p_n_ = 0, p_enc2_ = 0, p_rf2_ = 0, p_enc_peak_ = 0, p_rf_peak_ = 0;  // pointing, after the settling time
 };
 

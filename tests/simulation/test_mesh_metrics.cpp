@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "simulation/drive_figures.hpp"
 #include "simulation/run_summary.hpp"
 #include "simulation/scenario.hpp"
 #include "simulation/simulate.hpp"
@@ -58,4 +59,30 @@ TEST(MeshMetrics, SlowWindRampAgainstTheQuasiStaticClosedForm) {
                                                  {"machine.countertorque_pressure", "1200"}});
   EXPECT_EQ(held.backlash_openings, 0);
   EXPECT_NEAR(*held.meshes_min_load_margin_Nm, 1200.0 * 6894.757293168361 * 7.5e-6 - 3.6e6 / (4.0 * N), 0.5);
+}
+
+// Issue 20: a case that cannot follow its command says so (summary warnings).
+TEST(CommandWarnings, TrajectoriesBeyondTheLoopsLimitsAndRatesBeyondTheDrive) {
+  const std::string pi = std::string(ANTSERVO_SOURCE_DIR) + "/config/scenarios/slew-70m-elevation-10deg-pi.yaml";
+  auto warnings = [](const std::string& path, const std::vector<input::Override>& set) {
+    const simulation::Scenario sc = simulation::load_scenario(path, set);
+    return simulation::command_warnings(sc, simulation::machine_parameters(sc));
+  };
+  // the shipped slew keeps within its loop's limits and the drive (0.25 deg/s): none
+  EXPECT_TRUE(warnings(pi, {}).empty());
+  // the slew study's off-DSN case: a 0.15 deg/s^2 trajectory into a 0.1 deg/s^2 limiter
+  auto w = warnings(pi, {{"command.max_accel", "0.15"}, {"machine.position_loop.accel_limit", "0.1"}});
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_NE(w[0].find("accelerates at 0.15 deg/s^2"), std::string::npos) << w[0];
+  EXPECT_NE(w[0].find("(0.1 deg/s^2, machine.position_loop.accel_limit)"), std::string::npos) << w[0];
+  // a trajectory at 0.23 deg/s into a 0.15 deg/s rate limit
+  w = warnings(pi, {{"command.max_rate", "0.23"}, {"machine.position_loop.rate_limit", "0.15"}});
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_NE(w[0].find("up to 0.23 deg/s, more than the position loop's rate limit (0.15 deg/s"), std::string::npos) << w[0];
+  // a 2 deg/s rate step on a drive that passes 0.25 deg/s at rated current
+  const std::string step = std::string(ANTSERVO_SOURCE_DIR) + "/config/scenarios/linear-rate-step-70m-elevation.yaml";
+  w = warnings(step, {{"command.value", "2"}});
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_NE(w[0].find("asks up to 2 deg/s, more than the drive passes at rated current with no load (0.25 deg/s"), std::string::npos) << w[0];
+  EXPECT_TRUE(warnings(step, {}).empty());
 }
