@@ -40,6 +40,7 @@ add_executable(antservo_nonlinear_tests
   studies/test_pointing.cpp
   studies/test_study.cpp
   studies/test_study_integrity.cpp
+  studies/test_threshold_search.cpp
   studies/test_envelope.cpp
   simulation/test_scenario.cpp
   simulation/test_energy_balance.cpp

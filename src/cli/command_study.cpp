@@ -309,6 +309,16 @@ int run_study(int argc, char** argv) {
   const studies::StudyOutcome r = studies::run_study(spec, opt);
   if (tty) std::fprintf(stderr, "\n");
   const bool whole = opt.shards == 1 && !r.interrupted;
+  long searched = 0;
+  if (whole && spec.kind == "countertorque") {
+    // the threshold by bisection between the grid's points (DIR/search.csv)
+    studies::ThresholdSearchOptions so;
+    so.jobs = opt.jobs;
+    so.stop = opt.stop;
+    searched = studies::search_countertorque_thresholds(spec, opt.out, so);
+    std::printf("threshold search: %ld runs between the grid's points (to max(5 psi, 1 %% of P_ct)), written to %s/search.csv\n", searched,
+                opt.out.c_str());
+  }
   if (whole) studies::write_study_outputs(opt.out);  // the summary chart (and the kind's answer) of a whole study
   const std::string chart = whole ? ", " + opt.out + "/study.svg" : "";
   const std::string kept_failed = r.kept_failed > 0 ? " (" + std::to_string(r.kept_failed) + " of them failed, kept by --keep-failed)" : "";

@@ -53,10 +53,18 @@ void RunSummarizer::add(const multibody::MachineSample& s) {
     for (int k = 0; k < 4; ++k) {
       if (mesh_open_sampled_[k] && s.time > settle) mesh_open_time_sampled_[k] += s.time - std::max(last_time_, settle);
       mesh_open_sampled_[k] = s.mesh_contact[k] == 0;
-      if (s.time >= settle) {
-        mesh_margin_[k] = std::min(mesh_margin_[k], mesh_sign_[k] * s.mesh_torque[k]);
-        have_margin_ = true;
+    }
+    if (s.time >= settle) {
+      // T_ct - |T_gear|/4: the countertorque per reducer less a quarter of the gear's
+      // load (the meshes' torques on the bullgear summed; the countertorques cancel in
+      // pairs), continuous through an opening, below 0 where a mesh must open
+      double T_ct = 0.0, T_gear = 0.0;
+      for (int k = 0; k < 4; ++k) {
+        T_ct += 0.25 * std::abs(s.countertorque[k]);
+        T_gear += s.mesh_torque[k];
       }
+      mesh_margin_[0] = std::min(mesh_margin_[0], T_ct - 0.25 * std::abs(T_gear));
+      have_margin_ = true;
     }
   }
   ++n_;
@@ -253,11 +261,7 @@ RunSummary RunSummarizer::finish(const SimulationResult& res) const {
       if (!res.stats.events_located) open_time[k] = mesh_open_time_sampled_[k];
       r.meshes_time_open_s = std::max(r.meshes_time_open_s, open_time[k]);
     }
-    if (have_margin_) {
-      double m = 1e300;
-      for (int k = 0; k < 4; ++k) m = std::min(m, opened_after_settle[k] || (open[k] && mesh_open_at_start_[k]) ? std::min(mesh_margin_[k], 0.0) : mesh_margin_[k]);
-      r.meshes_min_load_margin_Nm = m;
-    }
+    if (have_margin_) r.meshes_min_load_margin_Nm = mesh_margin_[0];
   }
   r.events_located = res.stats.events_located;
 

@@ -35,9 +35,10 @@ struct RunSummary {
   std::optional<double> first_backlash_opening_s;
   /// The output meshes after metrics.settle_time_s (issue 20): the longest time any
   /// one mesh was out of contact (between located openings and closings, s), the
-  /// smallest preload margin of any mesh (its torque on the preloaded flank, motor
-  /// N-m: T_ct -+ T_gear/4 while closed; sampled at the output rows and 0 or below once
-  /// it opened), and the openings counted after the settling time.
+  /// smallest mesh-load margin min over t of (T_ct - |T_gear|/4) (motor N-m: the
+  /// countertorque per reducer less a quarter of the gear's load, the meshes' torques
+  /// summed; sampled at the output rows; below 0 where the load undoes the preload),
+  /// and the openings counted after the settling time.
   double meshes_time_open_s = 0.0;
   /// What the command asks that the machine cannot give (simulation::command_warnings).
   std::vector<std::string> warnings;

@@ -423,13 +423,25 @@ namespace {
 
 /// One case's row (without the trailing newline). `*interrupted` when the case was
 /// stopped by `stop` before it completed: its row is not a result.
+std::string run_values(const StudySpec& spec, const std::string& label, const std::vector<std::string>& values,
+                       const std::atomic<bool>* stop, bool* completed, bool* interrupted);
+
 std::string run_case(const StudySpec& spec, std::size_t k, const std::atomic<bool>* stop, bool* completed, bool* interrupted) {
+  return run_values(spec, std::to_string(k), spec.cases[k], stop, completed, interrupted);
+}
+
+/// The row of a run of the study's scenario with `values` for its keys (`label` in
+/// the case column).
+std::string run_values(const StudySpec& spec, const std::string& label, const std::vector<std::string>& values,
+                       const std::atomic<bool>* stop, bool* completed, bool* interrupted) {
   *interrupted = false;
-  std::vector<std::string> row = {std::to_string(k)};
-  for (const auto& v : spec.cases[k]) row.push_back(v);
+  std::vector<std::string> row = {label};
+  for (const auto& v : values) row.push_back(v);
   const std::size_t n_scalars = 1 + simulation::summary_fields().size() + spec.setting_columns.size() + std::size(kStatColumns);
+  std::vector<input::Override> overrides = spec.base;
+  for (std::size_t j = 0; j < spec.keys.size(); ++j) overrides.push_back({spec.keys[j], values[j]});
   try {
-    const simulation::Scenario sc = simulation::load_scenario(spec.scenario, case_overrides(spec, k));
+    const simulation::Scenario sc = simulation::load_scenario(spec.scenario, overrides);
     const multibody::MachineParameters params = simulation::machine_parameters(sc);
     const multibody::AxisMachine machine(params, sc.inputs());
     simulation::RunSummarizer summarizer(sc, params);
@@ -700,6 +712,82 @@ StudyOutcome run_study(const StudySpec& spec, const StudyOptions& opt) {
   out.ran = finished;
   out.interrupted = next_write < rows.size();
   return out;
+}
+
+long search_countertorque_thresholds(const StudySpec& spec, const std::string& dir, const ThresholdSearchOptions& o) {
+  const auto ct = std::find(spec.keys.begin(), spec.keys.end(), std::string(kCountertorqueKey));
+  if (spec.kind != "countertorque" || ct == spec.keys.end()) return 0;
+  const std::size_t ct_col = static_cast<std::size_t>(ct - spec.keys.begin());
+  const std::string header = join(results_header(spec));
+  const std::vector<std::string> names = io::split_csv_line(header);
+  const auto col = [&](const char* name) {
+    const auto it = std::find(names.begin(), names.end(), name);
+    return static_cast<std::size_t>(it - names.begin());
+  };
+  const std::size_t open_col = col("backlash_openings"), done_col = col("completed");
+  struct Point {
+    double p;
+    bool closed;  ///< completed, and no mesh opened
+  };
+  // the grid's points by group (the other keys' values)
+  std::map<std::vector<std::string>, std::vector<Point>> groups;
+  std::vector<std::vector<std::string>> order;
+  {
+    std::string h;
+    const std::string path = dir + "/results.csv";
+    const auto rows = read_results(path, io::read_input_file(path, "results table", io::kMaxResultsFileBytes), &h, &header,
+                                   spec.keys.size(), static_cast<long>(spec.cases.size()), &spec);
+    for (const auto& [k, row] : rows) {
+      const std::vector<std::string> cells = io::split_csv_line(row.line);
+      std::vector<std::string> g(cells.begin() + 1, cells.begin() + 1 + static_cast<long>(spec.keys.size()));
+      const double p = std::strtod(g[ct_col].c_str(), nullptr);
+      g[ct_col].clear();
+      if (!groups.count(g)) order.push_back(g);
+      groups[g].push_back({p, cells[done_col] == "1" && cells[open_col] == "0"});
+    }
+  }
+  std::vector<std::string> found;  // the search's rows
+  std::mutex mu;
+  std::atomic<std::size_t> next{0};
+  std::atomic<long> runs{0};
+  auto worker = [&] {
+    while (!(o.stop && o.stop->load())) {
+      const std::size_t gi = next.fetch_add(1);
+      if (gi >= order.size()) return;
+      std::vector<Point> pts = groups[order[gi]];
+      for (int run = 0; run < o.max_runs_per_group; ++run) {
+        std::sort(pts.begin(), pts.end(), [](const Point& a, const Point& b) { return a.p < b.p; });
+        // the smallest pressure from which every point up is closed, and the one below it
+        std::optional<std::size_t> hi;
+        for (std::size_t i = pts.size(); i-- > 0;) {
+          if (!pts[i].closed) break;
+          hi = i;
+        }
+        if (!hi || *hi == 0) break;  // nothing closed, or closed from the grid's lowest point on
+        const double lo_p = pts[*hi - 1].p, hi_p = pts[*hi].p;
+        if (hi_p - lo_p <= std::max(o.tolerance_psi, o.tolerance_fraction * hi_p)) break;
+        std::vector<std::string> values = order[gi];
+        values[ct_col] = grid_number(0.5 * (lo_p + hi_p));
+        bool completed = false, interrupted = false;
+        std::string row = run_values(spec, "search", values, o.stop, &completed, &interrupted);
+        if (interrupted) return;
+        ++runs;
+        const std::vector<std::string> cells = io::split_csv_line(row);
+        pts.push_back({std::strtod(values[ct_col].c_str(), nullptr), completed && cells[open_col] == "0"});
+        std::lock_guard<std::mutex> lock(mu);
+        found.push_back(std::move(row));
+      }
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int j = 1; j < std::max(1, std::min<int>(o.jobs, static_cast<int>(order.size()))); ++j) threads.emplace_back(worker);
+  worker();
+  for (auto& t : threads) t.join();
+  io::OutputFile f(dir + "/search.csv");
+  f << header << '\n';
+  for (const auto& r : found) f << r << '\n';
+  f.close();
+  return runs.load();
 }
 
 std::size_t check_results_table(const std::string& path, const std::string& text, std::size_t n_keys, long cases) {

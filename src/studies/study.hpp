@@ -97,6 +97,28 @@ StudyOutcome run_study(const StudySpec& spec, const StudyOptions& options);
 /// study, or overlaps another shard, and std::runtime_error when cases are missing.
 void merge_studies(const std::vector<std::string>& dirs, const std::string& out);
 
+/// The key a kind: countertorque study varies.
+constexpr const char* kCountertorqueKey = "machine.countertorque_pressure";
+
+struct ThresholdSearchOptions {
+  double tolerance_psi = 5.0;         ///< the bracket's width at most max(this, tolerance_fraction x P_ct)
+  double tolerance_fraction = 0.01;
+  int max_runs_per_group = 20;
+  int jobs = 1;                       ///< groups searched at once
+  const std::atomic<bool>* stop = nullptr;
+};
+
+/// The countertorque study's threshold found by search, not read off the grid
+/// (issue 20): for each group (the other keys' values) of a whole study's
+/// DIR/results.csv, the smallest P_ct from which no mesh opens is bracketed by the
+/// grid and bisected (runs of the same scenario) until the bracket is at most
+/// max(tolerance_psi, tolerance_fraction x P_ct) wide. The runs' rows (the results
+/// table's columns, "search" in the case column) go to DIR/search.csv, which the
+/// report reads with results.csv (countertorque.json's smallest_closed_psi and its
+/// bracket). A group closed from the grid's lowest P_ct on, or never closed, is not
+/// searched. Returns the runs made. Nothing for another kind.
+long search_countertorque_thresholds(const StudySpec& spec, const std::string& dir, const ThresholdSearchOptions& options);
+
 /// Checks the text of a results table (`path` names it) as --resume and merge do:
 /// the header's field count in every row, case numbers in [0, cases) once each,
 /// completed 0 or 1, numbers where numbers go (after the `n_keys` key columns and

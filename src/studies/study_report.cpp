@@ -141,14 +141,33 @@ StudyTable read_study_table(const std::string& dir) {
     }
   }
   if (t.header.empty() || t.header[0] != "case") throw std::runtime_error(dir + "/results.csv: not a study's results table");
+  t.grid_rows = t.rows.size();
+  // a countertorque study's bisection between the grid's points (its rows have the
+  // table's columns; a search.csv of another header is refused)
+  if (io::path_exists(dir + "/search.csv")) {
+    std::istringstream sin(read_text(dir + "/search.csv"));
+    std::string sline;
+    bool head = true;
+    while (std::getline(sin, sline)) {
+      if (head) {
+        if (split_csv(sline) != t.header) throw input::InputError(dir + "/search.csv", 1, "", "its header differs from results.csv's");
+        head = false;
+      } else if (!sline.empty()) {
+        t.rows.push_back(split_csv(sline));
+        if (t.rows.back().size() != t.header.size())
+          throw input::InputError(dir + "/search.csv", static_cast<int>(t.rows.size() - t.grid_rows) + 1, "",
+                                  "expected " + std::to_string(t.header.size()) + " fields as in the header");
+      }
+    }
+  }
   for (std::size_t i = 1; i < t.header.size() && t.header[i] != "completed"; ++i) t.keys.push_back(t.header[i]);
   return t;
 }
 
 CountertorqueAnswer countertorque_answer(const StudyTable& t) {
   CountertorqueAnswer a;
-  a.rule = "the smallest countertorque pressure on the grid from which no mesh opens (there and at every higher pressure), "
-           "at every gust level and clearance studied";
+  a.rule = "the smallest countertorque pressure from which no mesh opens (there and at every higher pressure run), bisected "
+           "between the grid's points to max(5 psi, 1 % of P_ct) (search.csv), at every gust level and clearance studied";
   bool all = true;
   double worst = -1.0;
   for (const Group& g : groups_by(t, kCtKey)) {
@@ -166,11 +185,20 @@ CountertorqueAnswer countertorque_answer(const StudyTable& t) {
     if (!std::isnan(hand)) cg.hand_psi = hand;
     if (smallest) {
       cg.smallest_closed_psi = t.number(*smallest, kCtKey);
+      for (std::size_t i = 0; i < g.rows.size(); ++i)
+        if (g.rows[i] == *smallest && i > 0) cg.bracket_lo_psi = t.number(g.rows[i - 1], kCtKey);
+      if (cg.hand_psi && *cg.hand_psi > 0.0) cg.ratio_to_hand = *cg.smallest_closed_psi / *cg.hand_psi;
       cg.heat_kW = t.number(*smallest, "power.heat_kW");
       cg.rf_rms_mdeg = t.number(*smallest, "pointing.rf_rms_mdeg");
       worst = std::max(worst, *cg.smallest_closed_psi);
     } else {
       all = false;
+    }
+    // the margin curve's zero: the last crossing from below zero to above it, going up in P_ct
+    for (std::size_t i = 1; i < g.rows.size(); ++i) {
+      const double m0 = t.number(g.rows[i - 1], "meshes.min_load_margin_Nm"), m1 = t.number(g.rows[i], "meshes.min_load_margin_Nm");
+      const double p0 = t.number(g.rows[i - 1], kCtKey), p1 = t.number(g.rows[i], kCtKey);
+      if (m0 <= 0.0 && m1 > 0.0 && p1 > p0) cg.margin_zero_psi = p0 + (p1 - p0) * (0.0 - m0) / (m1 - m0);
     }
     a.groups.push_back(cg);
   }
@@ -190,6 +218,7 @@ std::vector<report::Chart> study_charts(const StudyTable& t) {
         metric_chart(t, kCtKey, "backlash_openings", "mesh openings"),
         metric_chart(t, kCtKey, "countertorque.regulator_flow_L_min", "countertorque regulator flow, L/min"),
         metric_chart(t, kCtKey, "countertorque.mean_mesh_load_Nm", "mean mesh load, N-m at the motor shaft"),
+        metric_chart(t, kCtKey, "meshes.min_load_margin_Nm", "smallest mesh-load margin T_ct - |T_gear|/4, N-m at the motor shaft (0: a mesh opens)"),
     };
     for (auto& ch : charts) {
       ch.x_label = "countertorque pressure P_ct, psi over return";
@@ -283,7 +312,15 @@ void write_study_outputs(const std::string& dir) {
     for (const auto& g : a.groups) {
       w.begin_object().field("group", g.label);
       opt("smallest_closed_psi", g.smallest_closed_psi);
+      w.key("smallest_closed_bracket_psi").begin_array();
+      if (g.bracket_lo_psi) w.value(*g.bracket_lo_psi);
+      else w.null();
+      if (g.smallest_closed_psi) w.value(*g.smallest_closed_psi);
+      else w.null();
+      w.end_array();
       opt("hand_psi", g.hand_psi);
+      opt("ratio_to_hand", g.ratio_to_hand);
+      opt("margin_zero_psi", g.margin_zero_psi);
       opt("heat_kW", g.heat_kW);
       opt("rf_rms_mdeg", g.rf_rms_mdeg);
       w.end_object();
@@ -306,7 +343,9 @@ std::string write_study_report(const std::string& dir) {
        "td,th{border:1px solid #ccc;padding:2px 6px;text-align:right}th{background:#f4f4f4}pre{background:#f8f8f8;padding:8px;"
        "overflow:auto}.fail{background:#fdd}</style></head><body>\n";
   h << "<h1>" << report::xml_escape(title) << "</h1>\n";
-  h << "<p>kind <b>" << report::xml_escape(t.kind) << "</b>, " << t.rows.size() << " cases over " << t.keys.size() << " keys; tool "
+  h << "<p>kind <b>" << report::xml_escape(t.kind) << "</b>, " << t.grid_rows << " cases"
+    << (t.rows.size() > t.grid_rows ? " and " + std::to_string(t.rows.size() - t.grid_rows) + " runs of the threshold search" : std::string())
+    << " over " << t.keys.size() << " keys; tool "
     << report::xml_escape(json_string(t.study_json, "tool")) << " " << report::xml_escape(json_string(t.study_json, "tool_version")) << "; scenario "
     << report::xml_escape(json_string(t.study_json, "scenario_file")) << " (SHA-256 " << report::xml_escape(json_string(t.study_json, "scenario_sha256"))
     << "); model " << report::xml_escape(json_string(t.study_json, "model")) << " (SHA-256 " << report::xml_escape(json_string(t.study_json, "model_sha256"))
@@ -315,7 +354,8 @@ std::string write_study_report(const std::string& dir) {
     const CountertorqueAnswer a = countertorque_answer(t);
     h << "<h2>Recommended countertorque pressure</h2>\n<p>"
       << (a.recommended_psi ? "<b>" + report::JsonWriter::number(*a.recommended_psi) + " psi</b>" : std::string("<b>none on the grid</b>"))
-      << ": " << report::xml_escape(a.rule) << ".</p>\n<table><tr><th>group</th><th>smallest closed P_ct, psi</th><th>hand value T_peak/(4 V_ct N), psi</th>"
+      << ": " << report::xml_escape(a.rule) << ".</p>\n<table><tr><th>group</th><th>smallest closed P_ct, psi</th><th>bracket, psi</th>"
+      << "<th>margin's zero, psi</th><th>hand value T_peak/(4 V_ct N), psi</th><th>ratio</th>"
       << "<th>heat there, kW</th><th>RF rms there, mdeg</th></tr>\n";
     auto cell = [](const std::optional<double>& v) {
       if (!v) return std::string("-");
@@ -324,8 +364,10 @@ std::string write_study_report(const std::string& dir) {
       return std::string(b);
     };
     for (const auto& g : a.groups)
-      h << "<tr><td style=\"text-align:left\">" << report::xml_escape(g.label) << "</td><td>" << cell(g.smallest_closed_psi) << "</td><td>" << cell(g.hand_psi)
-        << "</td><td>" << cell(g.heat_kW) << "</td><td>" << cell(g.rf_rms_mdeg) << "</td></tr>\n";
+      h << "<tr><td style=\"text-align:left\">" << report::xml_escape(g.label) << "</td><td>" << cell(g.smallest_closed_psi) << "</td><td>"
+        << cell(g.bracket_lo_psi) << " to " << cell(g.smallest_closed_psi) << "</td><td>" << cell(g.margin_zero_psi) << "</td><td>"
+        << cell(g.hand_psi) << "</td><td>" << cell(g.ratio_to_hand) << "</td><td>" << cell(g.heat_kW) << "</td><td>" << cell(g.rf_rms_mdeg)
+        << "</td></tr>\n";
     h << "</table>\n";
   }
   h << "<h2>Charts</h2>\n";

@@ -14,7 +14,8 @@ namespace antservo::studies {
 struct StudyTable {
   std::string dir, study_json, kind;
   std::vector<std::string> header, keys;
-  std::vector<std::vector<std::string>> rows;
+  std::vector<std::vector<std::string>> rows;  ///< results.csv's rows, then search.csv's (a countertorque study's bisection)
+  std::size_t grid_rows = 0;                   ///< how many of the rows are the study's cases
   int column(const std::string& name) const;  ///< -1 when absent
   /// The cell as a number; NaN when empty, absent or not a number.
   double number(std::size_t row, const std::string& name) const;
@@ -31,6 +32,13 @@ StudyTable read_study_table(const std::string& dir);
 struct CountertorqueGroup {
   std::string label;
   std::optional<double> smallest_closed_psi, hand_psi, heat_kW, rf_rms_mdeg;
+  /// [lo, hi]: lo the largest P_ct run below smallest_closed_psi at which a mesh
+  /// opened (none: closed from the lowest P_ct run), hi = smallest_closed_psi.
+  std::optional<double> bracket_lo_psi;
+  /// The other reading: where the smallest mesh-load margin (meshes.min_load_margin_Nm)
+  /// against P_ct crosses zero, linear between the runs on either side.
+  std::optional<double> margin_zero_psi;
+  std::optional<double> ratio_to_hand;  ///< smallest_closed_psi / hand_psi
 };
 struct CountertorqueAnswer {
   std::string rule;

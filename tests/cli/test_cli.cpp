@@ -628,7 +628,9 @@ TEST(CliPlots, EveryPlotTypeRendersWithoutAGnuplotWarning) {
     const CliRun r = run(c.command);
     ASSERT_EQ(r.code, 0) << c.command << "\n" << r.out;
     EXPECT_FALSE(contains(r.out, "gnuplot warning")) << c.command << "\n" << r.out;
-    EXPECT_FALSE(contains(r.out, "warning:")) << c.command << "\n" << r.out;
+    // no plotting warning (a saturating slew's own warning, that the drive cannot follow
+    // its command, is the run's: simulation::command_warnings)
+    EXPECT_FALSE(contains(r.out, "warning:") && !contains(r.out, "cannot follow")) << c.command << "\n" << r.out;
     for (const auto& f : c.files) EXPECT_GT(rendered_png_size(f), 10000) << f;
   }
   // the simulate plots draw their limits and keep the legend off the data

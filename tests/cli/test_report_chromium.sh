@@ -37,7 +37,7 @@ flags=(--headless --no-sandbox --disable-gpu --disable-quic --no-first-run --dis
 timeout 120 chromium "${flags[@]}" --virtual-time-budget=5000 --dump-dom "file://$page" > "$work/dom.html" 2> "$work/console.log" ||
   fail "chromium --dump-dom: $(tail -5 "$work/console.log")"
 grep -E "CONSOLE\(|Uncaught" "$work/console.log" && fail "console messages on the page (above)"
-grep -q 'id="plot-check">plots-ok 6<' "$work/dom.html" || fail "the page's plot check: $(grep -o 'id="plot-check">[^<]*' "$work/dom.html" || echo none)"
+grep -q 'id="plot-check">plots-ok 7<' "$work/dom.html" || fail "the page's plot check: $(grep -o 'id="plot-check">[^<]*' "$work/dom.html" || echo none)"
 timeout 120 chromium "${flags[@]}" --window-size=1400,1800 --screenshot="$work/report.png" "file://$page" 2>> "$work/console.log" ||
   fail "chromium --screenshot"
 size=$(stat -c %s "$work/report.png" 2>/dev/null || echo 0)
@@ -46,6 +46,6 @@ rsvg-convert -o "$work/study.png" "$work/out/study.svg" 2> "$work/rsvg.log" || f
 [ -s "$work/rsvg.log" ] && fail "rsvg-convert warned: $(cat "$work/rsvg.log")"
 psize=$(stat -c %s "$work/study.png")
 [ "$psize" -gt 20000 ] || fail "study.png is $psize bytes"
-echo "ok: report.html with 6 charts in headless Chromium, no console message; screenshot $size bytes; study.svg -> $psize bytes of PNG"
+echo "ok: report.html with 7 charts in headless Chromium, no console message; screenshot $size bytes; study.svg -> $psize bytes of PNG"
 cp "$work/report.png" "${ANTSERVO_SCREENSHOT:-$work/report.png}" 2>/dev/null || true
 rm -rf "$work/profile"

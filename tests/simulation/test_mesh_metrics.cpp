@@ -34,10 +34,10 @@ TEST(MeshMetrics, SlowWindRampAgainstTheQuasiStaticClosedForm) {
   const simulation::RunSummary r =
       run(path, {{"machine.friction", "false"}, {"machine.countertorque_model", "ideal"}, {"metrics.settle_time_s", "5"}});
   const double T_ct = 250.0 * 6894.757293168361 * 7.5e-6, N = 28700.0;
-  const double margin = T_ct - 3.6e6 / (4.0 * N);           // -18.43 N-m: the two unloaded meshes crossed to their other flank
+  const double margin = T_ct - 3.6e6 / (4.0 * N);           // -18.43 N-m: min over t of T_ct - |T_gear|/4
   const double t_open = 1.0 + 4.0 * N * T_ct / 1.5e5;        // 10.894 s: T_wind / (4 N) reaches T_ct
   ASSERT_TRUE(r.meshes_min_load_margin_Nm.has_value());
-  // measured: -18.539 N-m (0.108 from the closed form: the flank impact's ringing),
+  // measured: -18.536 N-m (0.105 from the closed form: the ringing after the flank crossing),
   // the first opening at 10.917 s (0.023 s after the quasi-static instant)
   EXPECT_NEAR(*r.meshes_min_load_margin_Nm, margin, 0.5);
   ASSERT_TRUE(r.first_backlash_opening_s.has_value());
