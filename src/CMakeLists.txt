@@ -89,6 +89,7 @@ find_package(Simbody REQUIRED)
 add_library(antservo_nonlinear STATIC
   multibody/axis_machine.cpp
   simulation/simulate.cpp
+  simulation/trim.cpp
   simulation/scenario.cpp
   studies/linearize.cpp
   studies/pointing.cpp

@@ -48,6 +48,7 @@ add_executable(antservo_nonlinear_tests
   simulation/test_wind_distribution.cpp
   simulation/test_input_limits.cpp
   simulation/test_mesh_metrics.cpp
+  simulation/test_trim.cpp
 )
 target_link_libraries(antservo_nonlinear_tests PRIVATE antservo_nonlinear GTest::gtest)
 target_compile_definitions(antservo_nonlinear_tests PRIVATE

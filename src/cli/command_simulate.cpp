@@ -172,6 +172,15 @@ int run_simulate(int argc, char** argv) {
     w.field("end_time_s", res.end_time).field("duration_s", sc.simulation.duration);
     if (!res.completed) w.field("stop_reason", res.stop_reason);
     w.field("units", "angles mdeg at the axis, pressure psia (absolute) or psig (gauge) as named, current mA, energy J, power kW");
+    // where the run started (simulation/trim.hpp): the trim's residual relative to the rest state's
+    w.key("initial").begin_object().field("mode", res.initial_mode);
+    if (res.initial_mode == "trim") {
+      w.field("trim_residual_relative", res.trim_residual_relative).field("trim_converged", res.trim_converged);
+      w.field("trim_iterations", static_cast<long>(res.trim_iterations));
+      if (!res.trim_converged) w.field("trim_problem", res.trim_problem);
+    }
+    w.field("friction_breakaways", static_cast<long>(res.breakaways_at_start));
+    w.end_object();
     // A dotted name is a field of nested objects ("energy.losses_J.leakage"); the
     // table lists each object's fields together.
     std::vector<std::string> open;  // the objects open now, outermost first
@@ -321,6 +330,9 @@ int run_simulate(int argc, char** argv) {
               res.stats.wall_seconds);
   if (!res.completed) std::fprintf(stderr, "antservo simulate: %s\n", res.stop_reason.c_str());
   for (const auto& text : sum.warnings) std::fprintf(stderr, "antservo simulate: warning: %s\n", text.c_str());
+  if (res.initial_mode == "trim" && !res.trim_converged)
+    std::fprintf(stderr, "antservo simulate: warning: the trim at t = 0 did not converge (%s, residual %g of the rest state's); the run starts at rest\n",
+                 res.trim_problem.c_str(), res.trim_residual_relative);
   if (plots && plots_failed) std::printf("written: %s, %s (the plots failed: see the message above)\n", csv_path.c_str(), json_path.c_str());
   else if (plots) std::printf("written: %s, %s, plots in %s\n", csv_path.c_str(), json_path.c_str(), dir.c_str());
   else std::printf("written: %s, %s (--no-plot)\n", csv_path.c_str(), json_path.c_str());

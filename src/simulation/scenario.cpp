@@ -323,7 +323,7 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
   std::vector<input::Override> overrides, model_overrides;
   static const std::vector<std::string> scenario_keys = {"name", "model", "modes", "damping", "units", "machine", "drive", "command",
                                                          "wind", "duration", "output_interval", "tolerance", "integrator", "derivative",
-                                                         "pointing", "metrics", "max_steps_per_second"};
+                                                         "pointing", "metrics", "initial", "max_steps_per_second"};
   for (const auto& o : all_overrides) {
     const std::string head = o.key.substr(0, o.key.find('.'));
     const auto& mk = model::model_file_keys();
@@ -340,7 +340,7 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
   const YAML::Node& root = doc.root();
   doc.reject_unknown_keys(root, "", {"name", "model", "modes", "damping", "units", "machine", "drive", "command",
                                      "wind", "duration", "output_interval", "tolerance", "integrator", "derivative", "pointing",
-                                     "metrics", "max_steps_per_second"});
+                                     "metrics", "initial", "max_steps_per_second"});
   Scenario s;
   s.file = path;
   const std::string base = path.find('/') == std::string::npos ? "" : path.substr(0, path.rfind('/') + 1);
@@ -637,6 +637,20 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
     s.pointing_settle_time = doc.number(t, "pointing.settle_time_s");
     if (!(s.pointing_settle_time >= 0.0 && s.pointing_settle_time < s.simulation.duration))
       doc.fail("pointing.settle_time_s", t, "expected a time in [0, duration) s, got " + t.Scalar());
+  }
+  if (YAML::Node in = root["initial"]; in.IsDefined()) {  // trim (default) | rest, or {mode: trim | rest}
+    YAML::Node mode = in;
+    std::string path = "initial";
+    if (in.IsMap()) {
+      doc.reject_unknown_keys(in, "initial", {"mode"});
+      mode = doc.required(in, "initial", "mode");
+      path = "initial.mode";
+    }
+    const std::string v = doc.string(mode, path);
+    if (v != "trim" && v != "rest")
+      doc.fail(path, mode, "expected trim (the steady state of the inputs at t = 0) or rest (the preloaded rest state: a start-up "
+                           "transient), got '" + io::printable(v) + "'");
+    s.simulation.initial = v == "trim" ? SimulationOptions::Initial::Trim : SimulationOptions::Initial::Rest;
   }
   if (YAML::Node mn = root["metrics"]; mn.IsDefined()) {  // {settle_time_s}: the mesh metrics count from here
     doc.require_map(mn, "metrics");

@@ -1,5 +1,7 @@
 #include "simulation/simulate.hpp"
 
+#include "simulation/trim.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -178,6 +180,35 @@ SimulationResult simulate(const multibody::AxisMachine& machine, const Simulatio
     std::vector<double> y(static_cast<std::size_t>(n));
     const SimTK::Vector& Y0 = ode.state().getY();
     for (int i = 0; i < n; ++i) y[static_cast<std::size_t>(i)] = Y0[i];
+    if (o.initial == SimulationOptions::Initial::Trim) {
+      // the steady state of the inputs at t = 0 (simulation/trim.hpp)
+      const TrimResult tr = trim(machine, in, y);
+      res.initial_mode = "trim";
+      res.trim_converged = tr.converged;
+      res.trim_residual_relative = tr.residual_relative;
+      res.trim_iterations = tr.iterations;
+      res.trim_problem = tr.problem;
+      y = tr.y;
+    }
+    {
+      // a stuck friction joint that needs more than its breakaway torque at t = 0 slips
+      // now (its root |lambda| - T_s starts positive and would never cross zero)
+      const auto& table = machine.root_table();
+      std::vector<double> g(table.size());
+      machine.roots(0.0, y.data(), g.data(), in);
+      std::vector<int> fired(table.size(), 0);
+      bool any = false;
+      for (std::size_t j = 0; j < table.size(); ++j)
+        if (table[j].kind == multibody::RootInfo::Kind::Friction && g[j] > 0.0) {
+          fired[j] = 1;
+          any = true;
+        }
+      if (any) {
+        if (machine.handle_events(0.0, y.data(), fired, in))
+          for (std::size_t j = 0; j < table.size(); ++j) res.breakaways_at_start += fired[j];
+      }
+    }
+    ode.load(0.0, y.data());
     CvodeOptions co;
     co.relative_tolerance = o.tolerance;
     co.absolute_tolerance = machine.absolute_tolerances(o.tolerance / 1e-7);

@@ -59,6 +59,12 @@ struct SimulationOptions {
   /// with any inputs (CVODE on the direct derivative path only; the Simbody paths
   /// read the machine's own). nullptr: the machine's own inputs.
   const multibody::MachineInputs* inputs = nullptr;
+  /// Where a run starts (issue 20): Trim, the steady state of its inputs at t = 0
+  /// (simulation/trim.hpp; CVODE only), or Rest, the preloaded rest state (a true
+  /// start-up transient). Either way a friction joint stuck at t = 0 that needs more
+  /// than its breakaway torque slips at once.
+  enum class Initial { Trim, Rest };
+  Initial initial = Initial::Trim;
   /// Work budget: the run stops (not completed, with the reason) when the
   /// integrator's steps exceed min_step_budget + max_steps_per_second x the
   /// simulated time so far. The shipped scenarios take 35 to 375 steps per
@@ -105,6 +111,14 @@ struct SimulationResult {
   std::string stop_reason;  ///< empty when completed; else where and why it stopped
   SimulationStatistics stats;
   std::vector<double> final_y;  ///< the state (q, u, z) where the run ended
+  /// The start: "trim" or "rest"; the trim's residual relative to the rest state's
+  /// (simulation::TrimResult), whether it converged, and why not.
+  std::string initial_mode = "rest";
+  double trim_residual_relative = 0.0;
+  bool trim_converged = false;
+  int trim_iterations = 0;
+  std::string trim_problem;
+  int breakaways_at_start = 0;  ///< friction joints released at t = 0
 };
 
 SimulationResult simulate(const multibody::AxisMachine& machine, const SimulationOptions& options,
