@@ -189,6 +189,38 @@ SimulationResult simulate(const multibody::AxisMachine& machine, const Simulatio
       res.trim_iterations = tr.iterations;
       res.trim_problem = tr.problem;
       y = tr.y;
+      // a trimmed motion slips the friction joints that move: each joint's mode is the
+      // sign of its rate (the friction roots read a slipping joint's rate)
+      const auto& table = machine.root_table();
+      const auto& states = machine.state_table();
+      std::vector<std::pair<std::size_t, std::size_t>> joints;  // (root, z entry)
+      for (std::size_t j = 0; j < table.size(); ++j) {
+        if (table[j].kind != multibody::RootInfo::Kind::Friction) continue;
+        const std::string& rn = table[j].name;  // "motor K friction" or "bearing friction"
+        const std::string zn = rn.rfind("motor ", 0) == 0 ? "friction mode " + rn.substr(0, rn.size() - 9) : "friction mode axis bearing";
+        for (std::size_t i = 0; i < states.size(); ++i)
+          if (states[i].name == zn) joints.push_back({j, i});
+      }
+      if (!joints.empty()) {
+        std::vector<double> slip = y, g(table.size());
+        for (const auto& [j, i] : joints) slip[i] = 1.0;
+        machine.roots(0.0, slip.data(), g.data(), in);
+        bool slipping = false;
+        for (const auto& [j, i] : joints) {
+          y[i] = std::abs(g[j]) > 1e-9 ? (g[j] > 0.0 ? 1.0 : -1.0) : 0.0;
+          slipping = slipping || y[i] != 0.0;
+        }
+        if (slipping && tr.converged) {
+          // the friction of the slipping joints changes the equilibrium: solve again on
+          // the machine itself, the joints in their modes
+          const TrimResult tf = trim(machine, in, y, true);
+          if (tf.converged) {
+            y = tf.y;
+            res.trim_residual_relative = tf.residual_relative;
+            res.trim_iterations += tf.iterations;
+          }
+        }
+      }
     }
     {
       // a stuck friction joint that needs more than its breakaway torque at t = 0 slips

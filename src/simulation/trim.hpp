@@ -28,15 +28,20 @@ struct TrimResult {
   std::vector<double> y;         ///< the trimmed state (y0 where the solve failed)
   bool converged = false;
   int iterations = 0;
-  /// |ydot| over the solved entries, each divided by its state scale, after the trim
-  /// relative to before it (at the preloaded rest state): 0 when the rest state was
-  /// already the equilibrium.
+  /// |ydot| over the solved entries, each divided by its state scale (1/s), after the
+  /// trim over before it (at the preloaded rest state), or over 1/s when the rest
+  /// state's is smaller (a run with no load at t = 0, already in equilibrium).
+  /// Converged: after <= max(1e-10 x before, 1e-6 1/s).
   double residual_relative = 0.0;
   double residual_before = 0.0, residual_after = 0.0;  ///< the scaled norms, 1/s
   std::string problem;           ///< why it did not converge
 };
 
 /// The equilibrium of `machine` under `inputs` at t = 0, from `y0` (its initial_state).
-TrimResult trim(const multibody::AxisMachine& machine, const multibody::MachineInputs& inputs, const std::vector<double>& y0);
+/// `with_friction`: solve on the machine itself, its friction joints in the modes y0
+/// holds (a moving trim's second pass, the moving joints slipping), rather than on the
+/// frictionless machine.
+TrimResult trim(const multibody::AxisMachine& machine, const multibody::MachineInputs& inputs, const std::vector<double>& y0,
+                bool with_friction = false);
 
 }  // namespace antservo::simulation
