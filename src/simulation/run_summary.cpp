@@ -267,7 +267,9 @@ RunSummary RunSummarizer::finish(const SimulationResult& res) const {
 
   r.energy_residual_J = worst_residual_;
   r.energy_throughput_J = throughput_;
-  r.energy_residual_relative = throughput_ > 0.0 ? worst_residual_ / throughput_ : 0.0;
+  // over the throughput, or over 1 J when less passed (a run that starts in
+  // equilibrium and stays there moves picojoules: their ratio is rounding, not balance)
+  r.energy_residual_relative = throughput_ > 0.0 ? worst_residual_ / std::max(throughput_, 1.0) : 0.0;
   return r;
 }
 

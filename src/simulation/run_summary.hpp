@@ -55,6 +55,8 @@ struct RunSummary {
   std::optional<double> linear_deviation_tachometer, linear_deviation_encoder, linear_deviation_autocollimator;
   double linearity_threshold = 0.01;
   std::optional<bool> stayed_linear;
+  /// The mechanical balance's worst residual, its throughput and their ratio (over
+  /// max(throughput, 1 J)).
   double energy_residual_J = 0.0, energy_throughput_J = 0.0, energy_residual_relative = 0.0;
   /// The hydraulic energy balance (hydraulics/fluid_power.hpp: line_powers;
   /// countertorque_circuit.hpp), J over the run: supply = shaft work + losses +

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <sstream>
 #include <stdexcept>
@@ -181,35 +182,44 @@ SimulationResult simulate(const multibody::AxisMachine& machine, const Simulatio
     const SimTK::Vector& Y0 = ode.state().getY();
     for (int i = 0; i < n; ++i) y[static_cast<std::size_t>(i)] = Y0[i];
     if (o.initial == SimulationOptions::Initial::Trim) {
-      // the steady state of the inputs at t = 0 (simulation/trim.hpp)
-      const TrimResult tr = trim(machine, in, y);
+      // the steady state of the inputs at t = 0 (simulation/trim.hpp): first with the
+      // friction joints stuck where they can hold (the rest state of a run with no load,
+      // or a load below every breakaway), else without friction
+      TrimResult tr;
+      {
+        bool held = false;
+        if (machine.parameters().options.friction) {
+          const TrimResult ts = trim(machine, in, y, true);
+          if (ts.converged) {
+            const auto& table = machine.root_table();
+            std::vector<double> g(table.size());
+            machine.roots(0.0, ts.y.data(), g.data(), in);
+            held = true;
+            for (std::size_t j = 0; j < table.size(); ++j)
+              if (table[j].kind == multibody::RootInfo::Kind::Friction && g[j] > 0.0) held = false;  // a stuck joint past breakaway
+            if (held) tr = ts;
+          }
+        }
+        if (!held) tr = trim(machine, in, y);
+      }
       res.initial_mode = "trim";
       res.trim_converged = tr.converged;
       res.trim_residual_relative = tr.residual_relative;
       res.trim_iterations = tr.iterations;
       res.trim_problem = tr.problem;
       y = tr.y;
-      // a trimmed motion slips the friction joints that move: each joint's mode is the
-      // sign of its rate (the friction roots read a slipping joint's rate)
-      const auto& table = machine.root_table();
+      // a trimmed motion slips the friction joints: in a steady motion every joint (the
+      // motors on their housings, the bearing) turns with the bullgear, the same way
       const auto& states = machine.state_table();
-      std::vector<std::pair<std::size_t, std::size_t>> joints;  // (root, z entry)
-      for (std::size_t j = 0; j < table.size(); ++j) {
-        if (table[j].kind != multibody::RootInfo::Kind::Friction) continue;
-        const std::string& rn = table[j].name;  // "motor K friction" or "bearing friction"
-        const std::string zn = rn.rfind("motor ", 0) == 0 ? "friction mode " + rn.substr(0, rn.size() - 9) : "friction mode axis bearing";
-        for (std::size_t i = 0; i < states.size(); ++i)
-          if (states[i].name == zn) joints.push_back({j, i});
-      }
+      double u_bull = 0.0;
+      for (std::size_t i = 0; i < states.size(); ++i)
+        if (states[i].name == "u bullgear") u_bull = y[i];
+      std::vector<std::size_t> joints;
+      for (std::size_t i = 0; i < states.size(); ++i)
+        if (states[i].name.rfind("friction mode", 0) == 0) joints.push_back(i);
       if (!joints.empty()) {
-        std::vector<double> slip = y, g(table.size());
-        for (const auto& [j, i] : joints) slip[i] = 1.0;
-        machine.roots(0.0, slip.data(), g.data(), in);
-        bool slipping = false;
-        for (const auto& [j, i] : joints) {
-          y[i] = std::abs(g[j]) > 1e-9 ? (g[j] > 0.0 ? 1.0 : -1.0) : 0.0;
-          slipping = slipping || y[i] != 0.0;
-        }
+        const bool slipping = std::abs(u_bull) > 1e-9;
+        for (std::size_t i : joints) y[i] = slipping ? (u_bull > 0.0 ? 1.0 : -1.0) : 0.0;
         if (slipping && tr.converged) {
           // the friction of the slipping joints changes the equilibrium: solve again on
           // the machine itself, the joints in their modes

@@ -139,7 +139,10 @@ TrimResult trim(const multibody::AxisMachine& machine, const multibody::MachineI
   // millionth of its scale a second: the rest state of a run with no load is that)
   const double goal = std::max(1e-10 * out.residual_before, 1e-6);
   Eigen::MatrixXd J(k, k);
-  for (int it = 0; it < 60 && norm > goal; ++it) {
+  // Newton goes on past the goal while it still gains (quadratic convergence costs a
+  // step or two), down to 1e-15 of the start or 1e-9 per second
+  const double tight = std::max(1e-15 * out.residual_before, 1e-9);
+  for (int it = 0; it < 60 && norm > tight; ++it) {
     out.iterations = it + 1;
     for (int j = 0; j < k; ++j) {
       const int i = unknowns[static_cast<std::size_t>(j)];
@@ -178,7 +181,8 @@ TrimResult trim(const multibody::AxisMachine& machine, const multibody::MachineI
                    table[static_cast<std::size_t>(unknowns[static_cast<std::size_t>(at)])].name.c_str(), r[at]);
     }
     if (!better) {
-      out.problem = "no step reduces the residual (" + std::to_string(norm) + " 1/s, scaled, from " + std::to_string(out.residual_before) + ")";
+      if (norm > goal)
+        out.problem = "no step reduces the residual (" + std::to_string(norm) + " 1/s, scaled, from " + std::to_string(out.residual_before) + ")";
       break;
     }
   }

@@ -65,6 +65,7 @@ TEST(AxisMachine, SmallRateStepMatchesTheLinearModel) {
     so.duration = 3.0;
     so.output_interval = 0.01;
     so.tolerance = 1e-8;
+    so.initial = simulation::SimulationOptions::Initial::Rest;  // the step from rest, as the linear model's
     std::vector<multibody::MachineSample> samples;
     const auto res = simulation::simulate(machine, so, [&](const multibody::MachineSample& s) { samples.push_back(s); });
     ASSERT_TRUE(res.completed) << res.stop_reason;

@@ -124,6 +124,7 @@ TEST(WindDistribution, StaticDeflectionMatchesTheStiffnessMatrixClosedForm) {
       so.duration = 60.0;
       so.output_interval = 0.05;
       so.tolerance = 1e-9;
+      so.initial = simulation::SimulationOptions::Initial::Rest;  // the settling from rest is the check
       multibody::MachineSample last;
       const auto res = simulation::simulate(m, so, [&](const multibody::MachineSample& x) { last = x; });
       ASSERT_TRUE(res.completed) << label << ": " << res.stop_reason;
