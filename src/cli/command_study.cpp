@@ -229,6 +229,41 @@ int run_envelope_study(const Arguments& args) {
     else
       std::printf("  %-14s %5.1f %%  not within at any amplitude searched\n", c.output.c_str(), 100.0 * c.threshold);
   }
+  {
+    // the amplitude nonlinearity alone, and the small-amplitude floor by model form
+    const auto& lin = r.by_reference[static_cast<std::size_t>(studies::Reference::Linearization)];
+    std::printf("  against the machine's own linearization (the amplitude nonlinearity alone):\n");
+    for (const auto& c : lin) {
+      if (c.amplitude)
+        std::printf("  %-14s %5.1f %%  within up to %.4g %s%s\n", c.output.c_str(), 100.0 * c.threshold, *c.amplitude, spec.units.c_str(),
+                    c.above_range ? " (the top of the range searched)" : "");
+      else
+        std::printf("  %-14s %5.1f %%  not within at any amplitude searched\n", c.output.c_str(), 100.0 * c.threshold);
+    }
+    const bool wind = spec.input == "wind_step";
+    const std::size_t ri = static_cast<std::size_t>(wind ? studies::Reference::Linearization : studies::Reference::ReportModel);
+    const studies::EnvelopePoint* base = nullptr;
+    for (const auto& p : r.points)
+      if (p.amplitude == r.floor.amplitude) base = &p;
+    if (base && base->completed) {
+      std::printf("  floor at %g %s against the %s, and its change with each switch at the report's assumption (points of %%):\n",
+                  r.floor.amplitude, spec.units.c_str(), wind ? "linearization" : "report's model");
+      std::printf("    %-22s %12s %12s %12s   %s\n", "", "tachometer", "encoder", "autocollim.", "(that effect alone: tach, enc, ac)");
+      std::printf("    %-22s %12.4f %12.4f %12.4f\n", "floor", 100.0 * base->max_relative[0], 100.0 * base->max_relative[1],
+                  100.0 * base->max_relative[2]);
+      for (const auto& sw : r.floor.switches) {
+        if (!sw.completed) {
+          std::printf("    %-22s failed: %s\n", sw.name.c_str(), sw.reason.c_str());
+          continue;
+        }
+        std::printf("    %-22s %+12.4f %+12.4f %+12.4f   (%.4f, %.4f, %.4f)\n", sw.name.c_str(), 100.0 * sw.change[ri][0], 100.0 * sw.change[ri][1],
+                    100.0 * sw.change[ri][2], 100.0 * sw.alone[ri][0], 100.0 * sw.alone[ri][1], 100.0 * sw.alone[ri][2]);
+      }
+      if (r.floor.all_completed)
+        std::printf("    %-22s %12.4f %12.4f %12.4f\n", "every switch at once", 100.0 * r.floor.all_report[ri][0],
+                    100.0 * r.floor.all_report[ri][1], 100.0 * r.floor.all_report[ri][2]);
+    }
+  }
   std::printf("%zu amplitudes, %ld failed\nwritten: %s/envelope.json, %s/results.csv, %s/study.svg\n", r.points.size(), failed, out.c_str(),
               out.c_str(), out.c_str());
   return failed > 0 ? kExitFailure : kExitOk;
@@ -310,6 +345,7 @@ int run_study(int argc, char** argv) {
   if (tty) std::fprintf(stderr, "\n");
   const bool whole = opt.shards == 1 && !r.interrupted;
   long searched = 0;
+  bool search_interrupted = false;
   if (whole && spec.kind == "countertorque") {
     // the threshold by bisection between the grid's points (DIR/search.csv)
     studies::ThresholdSearchOptions so;
@@ -319,13 +355,35 @@ int run_study(int argc, char** argv) {
     std::printf("threshold search: %ld runs between the grid's points (to max(5 psi, 1 %% of P_ct)), written to %s/search.csv\n", searched,
                 opt.out.c_str());
   }
+  if (whole && spec.kind == "slew" && spec.search.enabled) {
+    // the largest slew rate with no valve saturation, per case, by bisection
+    studies::ThresholdSearchOptions so;
+    so.jobs = opt.jobs;
+    so.stop = opt.stop;
+    const studies::SlewSearchResult sr = studies::search_slew_rates(spec, opt.out, so);
+    searched += sr.runs;
+    search_interrupted = sr.interrupted;
+    std::printf("largest %s with no valve saturation (%s, bisected to %g %%; %ld runs; %s/slew.json, %s/rate_search.csv):\n", spec.search.key.c_str(),
+                spec.search.units.c_str(), 100.0 * spec.search.tolerance, sr.runs, opt.out.c_str(), opt.out.c_str());
+    for (std::size_t k = 0; k < sr.answers.size(); ++k) {
+      const auto& a = sr.answers[k];
+      std::string values;
+      for (std::size_t j = 0; j < spec.keys.size(); ++j) values += (j ? " " : "") + spec.keys[j] + "=" + spec.cases[k][j];
+      if (a.status == "bracketed")
+        std::printf("  case %zu (%s): %.4g [%.4g, %.4g]\n", k, values.c_str(), *a.lo, *a.lo, *a.hi);
+      else if (a.status == "above_range")
+        std::printf("  case %zu (%s): above %g (no saturation at the top of the range)\n", k, values.c_str(), *a.lo);
+      else
+        std::printf("  case %zu (%s): %s\n", k, values.c_str(), a.status.empty() ? "not run (interrupted)" : a.status.c_str());
+    }
+  }
   if (whole) studies::write_study_outputs(opt.out);  // the summary chart (and the kind's answer) of a whole study
   const std::string chart = whole ? ", " + opt.out + "/study.svg" : "";
   const std::string kept_failed = r.kept_failed > 0 ? " (" + std::to_string(r.kept_failed) + " of them failed, kept by --keep-failed)" : "";
   std::printf("%ld cases in this shard: %ld run, %ld kept from before%s, %ld failed%s\nwritten: %s/results.csv, %s/study.json%s\n", r.cases,
               r.ran, r.skipped, kept_failed.c_str(), r.failed, r.interrupted ? " (interrupted: --resume goes on)" : "", opt.out.c_str(), opt.out.c_str(),
               chart.c_str());
-  return r.failed > 0 || r.interrupted ? kExitFailure : kExitOk;
+  return r.failed > 0 || r.interrupted || search_interrupted ? kExitFailure : kExitOk;
 }
 
 }  // namespace antservo::cli

@@ -158,6 +158,96 @@ long SimulationOptions::output_rows() const {
   return 1 + std::max(1L, static_cast<long>(std::ceil(duration / output_interval - 1e-9)));
 }
 
+/// The state at t = 0 (SimulationResult::initial_mode and the trim's fields in
+/// `res`): the trim when options ask for it, then every stuck friction joint that
+/// needs more than its breakaway released.
+void start_state(const multibody::AxisMachine& machine, const SimulationOptions& o, const multibody::MachineInputs& in,
+                 std::vector<double>& y, SimulationResult& res) {
+  if (o.initial == SimulationOptions::Initial::Trim) {
+    // the steady state of the inputs at t = 0 (simulation/trim.hpp): first with the
+    // friction joints stuck where they can hold (the rest state of a run with no load,
+    // or a load below every breakaway), else without friction
+    TrimResult tr;
+    {
+      bool held = false;
+      if (machine.parameters().options.friction) {
+        const TrimResult ts = trim(machine, in, y, true);
+        if (ts.converged) {
+          const auto& table = machine.root_table();
+          std::vector<double> g(table.size());
+          machine.roots(0.0, ts.y.data(), g.data(), in);
+          held = true;
+          for (std::size_t j = 0; j < table.size(); ++j)
+            if (table[j].kind == multibody::RootInfo::Kind::Friction && g[j] > 0.0) held = false;  // a stuck joint past breakaway
+          if (held) tr = ts;
+        }
+      }
+      if (!held) tr = trim(machine, in, y);
+    }
+    res.initial_mode = "trim";
+    res.trim_converged = tr.converged;
+    res.trim_residual_relative = tr.residual_relative;
+    res.trim_iterations = tr.iterations;
+    res.trim_problem = tr.problem;
+    y = tr.y;
+    // a trimmed motion slips the friction joints: in a steady motion every joint (the
+    // motors on their housings, the bearing) turns with the bullgear, the same way
+    const auto& states = machine.state_table();
+    double u_bull = 0.0;
+    for (std::size_t i = 0; i < states.size(); ++i)
+      if (states[i].name == "u bullgear") u_bull = y[i];
+    std::vector<std::size_t> joints;
+    for (std::size_t i = 0; i < states.size(); ++i)
+      if (states[i].name.rfind("friction mode", 0) == 0) joints.push_back(i);
+    if (!joints.empty()) {
+      const bool slipping = std::abs(u_bull) > 1e-9;
+      for (std::size_t i : joints) y[i] = slipping ? (u_bull > 0.0 ? 1.0 : -1.0) : 0.0;
+      if (slipping && tr.converged) {
+        // the friction of the slipping joints changes the equilibrium: solve again on
+        // the machine itself, the joints in their modes
+        const TrimResult tf = trim(machine, in, y, true);
+        if (tf.converged) {
+          y = tf.y;
+          res.trim_residual_relative = tf.residual_relative;
+          res.trim_iterations += tf.iterations;
+        }
+      }
+    }
+  }
+  {
+    // a stuck friction joint that needs more than its breakaway torque at t = 0 slips
+    // now (its root |lambda| - T_s starts positive and would never cross zero)
+    const auto& table = machine.root_table();
+    std::vector<double> g(table.size());
+    machine.roots(0.0, y.data(), g.data(), in);
+    std::vector<int> fired(table.size(), 0);
+    bool any = false;
+    for (std::size_t j = 0; j < table.size(); ++j)
+      if (table[j].kind == multibody::RootInfo::Kind::Friction && g[j] > 0.0) {
+        fired[j] = 1;
+        any = true;
+      }
+    if (any) {
+      if (machine.handle_events(0.0, y.data(), fired, in))
+        for (std::size_t j = 0; j < table.size(); ++j) res.breakaways_at_start += fired[j];
+    }
+  }
+}
+
+std::vector<double> initial_state_vector(const multibody::AxisMachine& machine, const SimulationOptions& o, SimulationResult* info) {
+  model::throw_if_invalid(o.validate(), "SimulationOptions");
+  const multibody::MachineInputs& in = o.inputs ? *o.inputs : machine.inputs();
+  MachineOde ode(machine, DerivativePath::Direct, in);
+  const SimTK::Vector& Y0 = ode.state().getY();
+  std::vector<double> y(static_cast<std::size_t>(ode.size()));
+  for (int i = 0; i < ode.size(); ++i) y[static_cast<std::size_t>(i)] = Y0[i];
+  SimulationResult r;
+  start_state(machine, o, in, y, r);
+  r.initial_y = y;
+  if (info) *info = r;
+  return y;
+}
+
 SimulationResult simulate(const multibody::AxisMachine& machine, const SimulationOptions& o,
                           const std::function<void(const multibody::MachineSample&)>& on_sample,
                           const std::function<void(double)>& on_progress) {
@@ -181,75 +271,8 @@ SimulationResult simulate(const multibody::AxisMachine& machine, const Simulatio
     std::vector<double> y(static_cast<std::size_t>(n));
     const SimTK::Vector& Y0 = ode.state().getY();
     for (int i = 0; i < n; ++i) y[static_cast<std::size_t>(i)] = Y0[i];
-    if (o.initial == SimulationOptions::Initial::Trim) {
-      // the steady state of the inputs at t = 0 (simulation/trim.hpp): first with the
-      // friction joints stuck where they can hold (the rest state of a run with no load,
-      // or a load below every breakaway), else without friction
-      TrimResult tr;
-      {
-        bool held = false;
-        if (machine.parameters().options.friction) {
-          const TrimResult ts = trim(machine, in, y, true);
-          if (ts.converged) {
-            const auto& table = machine.root_table();
-            std::vector<double> g(table.size());
-            machine.roots(0.0, ts.y.data(), g.data(), in);
-            held = true;
-            for (std::size_t j = 0; j < table.size(); ++j)
-              if (table[j].kind == multibody::RootInfo::Kind::Friction && g[j] > 0.0) held = false;  // a stuck joint past breakaway
-            if (held) tr = ts;
-          }
-        }
-        if (!held) tr = trim(machine, in, y);
-      }
-      res.initial_mode = "trim";
-      res.trim_converged = tr.converged;
-      res.trim_residual_relative = tr.residual_relative;
-      res.trim_iterations = tr.iterations;
-      res.trim_problem = tr.problem;
-      y = tr.y;
-      // a trimmed motion slips the friction joints: in a steady motion every joint (the
-      // motors on their housings, the bearing) turns with the bullgear, the same way
-      const auto& states = machine.state_table();
-      double u_bull = 0.0;
-      for (std::size_t i = 0; i < states.size(); ++i)
-        if (states[i].name == "u bullgear") u_bull = y[i];
-      std::vector<std::size_t> joints;
-      for (std::size_t i = 0; i < states.size(); ++i)
-        if (states[i].name.rfind("friction mode", 0) == 0) joints.push_back(i);
-      if (!joints.empty()) {
-        const bool slipping = std::abs(u_bull) > 1e-9;
-        for (std::size_t i : joints) y[i] = slipping ? (u_bull > 0.0 ? 1.0 : -1.0) : 0.0;
-        if (slipping && tr.converged) {
-          // the friction of the slipping joints changes the equilibrium: solve again on
-          // the machine itself, the joints in their modes
-          const TrimResult tf = trim(machine, in, y, true);
-          if (tf.converged) {
-            y = tf.y;
-            res.trim_residual_relative = tf.residual_relative;
-            res.trim_iterations += tf.iterations;
-          }
-        }
-      }
-    }
-    {
-      // a stuck friction joint that needs more than its breakaway torque at t = 0 slips
-      // now (its root |lambda| - T_s starts positive and would never cross zero)
-      const auto& table = machine.root_table();
-      std::vector<double> g(table.size());
-      machine.roots(0.0, y.data(), g.data(), in);
-      std::vector<int> fired(table.size(), 0);
-      bool any = false;
-      for (std::size_t j = 0; j < table.size(); ++j)
-        if (table[j].kind == multibody::RootInfo::Kind::Friction && g[j] > 0.0) {
-          fired[j] = 1;
-          any = true;
-        }
-      if (any) {
-        if (machine.handle_events(0.0, y.data(), fired, in))
-          for (std::size_t j = 0; j < table.size(); ++j) res.breakaways_at_start += fired[j];
-      }
-    }
+    start_state(machine, o, in, y, res);
+    res.initial_y = y;
     ode.load(0.0, y.data());
     CvodeOptions co;
     co.relative_tolerance = o.tolerance;

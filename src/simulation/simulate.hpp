@@ -119,7 +119,14 @@ struct SimulationResult {
   int trim_iterations = 0;
   std::string trim_problem;
   int breakaways_at_start = 0;  ///< friction joints released at t = 0
+  std::vector<double> initial_y;  ///< the state (q, u, z) the run started from (CVODE runs)
 };
+
+/// The state (q, u, z) a CVODE run of `machine` under `options` starts from: its
+/// trim (options.initial) with the stuck joints past breakaway released, as
+/// simulate() does at t = 0; `info` receives the trim's fields.
+std::vector<double> initial_state_vector(const multibody::AxisMachine& machine, const SimulationOptions& options,
+                                         SimulationResult* info = nullptr);
 
 SimulationResult simulate(const multibody::AxisMachine& machine, const SimulationOptions& options,
                           const std::function<void(const multibody::MachineSample&)>& on_sample,

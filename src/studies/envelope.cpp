@@ -6,6 +6,8 @@
 #include <atomic>
 #include <cmath>
 #include <filesystem>
+#include <functional>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <sstream>
@@ -98,34 +100,54 @@ EnvelopeSpec parse_envelope(const std::string& text, const std::string& path, co
   return s;
 }
 
-void linear_deviation(const multibody::MachineParameters& params, const multibody::MachineInputs& in, const std::string& input,
-                      double t_step, const std::vector<multibody::MachineSample>& samples, std::array<double, 3>& max_relative,
-                      std::array<double, 3>& rms_relative) {
-    // the linear model and its input (motor-shaft units)
-    Eigen::MatrixXd F, H;
-    Eigen::VectorXd G;
-    std::function<double(double)> u;
-    if (input == "wind_step") {
-      multibody::MachineParameters lp = params;
-      lp.options.friction = false;
-      const multibody::AxisMachine lm(lp, in);
-      const simulation::MachineLinearization lin = simulation::linearize_machine(lm, 0.0);
-      F = lin.A;
-      G = lin.B_wind;
-      H = lin.C;
-      u = in.wind_torque;
+namespace {
+/// x' = F x + G u, y = H x: the linear model a run is set against, u its input.
+struct LinearModel {
+  Eigen::MatrixXd F, H;
+  Eigen::VectorXd G;
+  std::function<double(double)> u;
+};
 
-    } else {
-      const bool pos = input == "position_step";
-      const linear::StateSpace ss = simulation::analytic_reference(params, pos);
-      F = ss.F;
-      G = ss.G;
-      H.resize(3, ss.states());
-      for (int k = 0; k < 3; ++k) H.row(k) = ss.h(static_cast<linear::Output>(k));
-      u = pos ? in.position_command : in.rate_command;
+LinearModel reference_model(const multibody::MachineParameters& params, const multibody::MachineInputs& in, const std::string& input,
+                            Reference reference, const simulation::SimulationOptions& options) {
+  LinearModel m;
+  const bool wind = input == "wind_step", pos = input == "position_step";
+  if (reference == Reference::Linearization) {
+    // the machine without friction (a stuck joint has no derivative), linearized at
+    // the state its run starts from (the trim of the inputs at t = 0)
+    multibody::MachineParameters lp = params;
+    lp.options.friction = false;
+    const multibody::AxisMachine lm(lp, in);
+    simulation::SimulationOptions so = options;
+    so.integrator = simulation::Integrator::Cvode;
+    so.inputs = nullptr;
+    const std::vector<double> y0 = simulation::initial_state_vector(lm, so);
+    const simulation::MachineLinearization lin = simulation::linearize_machine(lm, 0.0, y0);
+    if (!wind && lin.position_input != pos)
+      throw std::invalid_argument(std::string("the machine's command is a ") + (lin.position_input ? "position" : "rate") + " command, not the " + input + "'s");
+    m.F = lin.A;
+    m.G = wind ? lin.B_wind : lin.B;
+    m.H = lin.C;
+    m.u = wind ? in.wind_torque : pos ? in.position_command : in.rate_command;
+    return m;
+  }
+  if (wind) throw std::invalid_argument("the report's model has no wind input");
+  const linear::StateSpace ss = simulation::analytic_reference(params, pos);
+  m.F = ss.F;
+  m.G = ss.G;
+  m.H.resize(3, ss.states());
+  for (int k = 0; k < 3; ++k) m.H.row(k) = ss.h(static_cast<linear::Output>(k));
+  m.u = pos ? in.position_command : in.rate_command;
+  return m;
+}
 
-    }
-    if (samples.size() < 2) throw std::runtime_error("fewer than two samples");
+void deviation_from(const LinearModel& m, double t_step, const std::vector<multibody::MachineSample>& samples,
+                    std::array<double, 3>& max_relative, std::array<double, 3>& rms_relative) {
+  const Eigen::MatrixXd& F = m.F;
+  const Eigen::VectorXd& G = m.G;
+  const Eigen::MatrixXd& H = m.H;
+  const std::function<double(double)>& u = m.u;
+  if (samples.size() < 2) throw std::runtime_error("fewer than two samples");
     const double dt = samples[1].time - samples[0].time;
     const Discrete whole = discretize(F, G, dt);
     Eigen::VectorXd x = Eigen::VectorXd::Zero(F.rows());
@@ -163,6 +185,27 @@ void linear_deviation(const multibody::MachineParameters& params, const multibod
     }
 }
 
+}  // namespace
+
+void linear_deviation(const multibody::MachineParameters& params, const multibody::MachineInputs& in, const std::string& input,
+                      double t_step, const std::vector<multibody::MachineSample>& samples, std::array<double, 3>& max_relative,
+                      std::array<double, 3>& rms_relative) {
+  if (samples.size() < 2) throw std::runtime_error("fewer than two samples");
+  const Deviation d = linear_deviation(params, in, input, t_step, samples,
+                                       input == "wind_step" ? Reference::Linearization : Reference::ReportModel, simulation::SimulationOptions{});
+  max_relative = d.max_relative;
+  rms_relative = d.rms_relative;
+}
+
+Deviation linear_deviation(const multibody::MachineParameters& params, const multibody::MachineInputs& in, const std::string& input,
+                           double t_step, const std::vector<multibody::MachineSample>& samples, Reference reference,
+                           const simulation::SimulationOptions& options) {
+  Deviation d;
+  deviation_from(reference_model(params, in, input, reference, options), t_step, samples, d.max_relative, d.rms_relative);
+  d.available = true;
+  return d;
+}
+
 void add_linearity(simulation::RunSummary& summary, const simulation::Scenario& sc, const multibody::MachineParameters& params,
                    const std::vector<multibody::MachineSample>& samples, bool completed) {
   using K = simulation::Profile::Kind;
@@ -182,7 +225,10 @@ void add_linearity(simulation::RunSummary& summary, const simulation::Scenario& 
   if (input == "position_step" && !(params.options.position_loop.kp > 0.0)) return;
   std::array<double, 3> mx{}, rms{};
   try {
-    linear_deviation(params, sc.inputs(), input, t_step, samples, mx, rms);
+    const Deviation d = linear_deviation(params, sc.inputs(), input, t_step, samples,
+                                         input == "wind_step" ? Reference::Linearization : Reference::ReportModel, sc.simulation);
+    mx = d.max_relative;
+    rms = d.rms_relative;
   } catch (const std::exception&) {
     return;
   }
@@ -192,11 +238,13 @@ void add_linearity(simulation::RunSummary& summary, const simulation::Scenario& 
   summary.stayed_linear = std::max({mx[0], mx[1], mx[2]}) <= summary.linearity_threshold;
 }
 
-EnvelopePoint envelope_point(const EnvelopeSpec& spec, double amplitude) {
+namespace {
+EnvelopePoint evaluate_point(const EnvelopeSpec& spec, double amplitude, const std::vector<input::Override>& extra) {
   EnvelopePoint pt;
   pt.amplitude = amplitude;
   try {
     std::vector<input::Override> o = spec.base;
+    o.insert(o.end(), extra.begin(), extra.end());
     o.push_back({spec.key, report::JsonWriter::number(amplitude)});
     const simulation::Scenario sc = simulation::load_scenario(spec.scenario, o);
     const multibody::MachineParameters params = simulation::machine_parameters(sc);
@@ -208,13 +256,45 @@ EnvelopePoint envelope_point(const EnvelopeSpec& spec, double amplitude) {
       pt.reason = res.stop_reason;
       return pt;
     }
-    linear_deviation(params, in, spec.input, spec.input == "wind_step" ? sc.wind.time : sc.command.time, samples, pt.max_relative,
-                     pt.rms_relative);
+    const bool wind = spec.input == "wind_step";
+    const double t_step = wind ? sc.wind.time : sc.command.time;
+    for (Reference r : {Reference::ReportModel, Reference::Linearization}) {
+      if (wind && r == Reference::ReportModel) continue;  // the report's model has no wind input
+      pt.by_reference[static_cast<std::size_t>(r)] = linear_deviation(params, in, spec.input, t_step, samples, r, sc.simulation);
+    }
+    const Deviation& own = pt.by_reference[static_cast<std::size_t>(wind ? Reference::Linearization : Reference::ReportModel)];
+    pt.max_relative = own.max_relative;
+    pt.rms_relative = own.rms_relative;
     pt.completed = true;
   } catch (const std::exception& e) {
     pt.reason = e.what();
   }
   return pt;
+}
+}  // namespace
+
+EnvelopePoint envelope_point(const EnvelopeSpec& spec, double amplitude) { return evaluate_point(spec, amplitude, {}); }
+
+std::vector<FloorSwitch> model_form_switches(const std::string& input) {
+  auto sw = [](const char* name, const char* key, const char* value) {
+    FloorSwitch f;
+    f.name = name;
+    f.key = key;
+    f.value = value;
+    return f;
+  };
+  std::vector<FloorSwitch> v = {
+      sw("contact_damping", "machine.contact_damping_ratio", "0"),
+      sw("countertorque_circuit", "machine.countertorque_model", "ideal"),
+      sw("valve_null_slope", "machine.orifice", "linearized"),
+      sw("air", "drive.air_fraction", "0"),
+      sw("friction", "machine.friction", "false"),
+      sw("backlash", "machine.backlash", "false"),
+      sw("housing_acceleration", "machine.housing_acceleration", "false"),
+      sw("valve_lag", "machine.valve_bandwidth_hz", "0"),
+  };
+  if (input == "wind_step") v.push_back(sw("wind_distribution", "wind.distribution", "bullgear"));
+  return v;
 }
 
 EnvelopeResult run_envelope(const EnvelopeSpec& spec, const std::string& dir, int jobs) {
@@ -251,40 +331,91 @@ EnvelopeResult run_envelope(const EnvelopeSpec& spec, const std::string& dir, in
   for (int k = 0; k < spec.ladder; ++k)
     ladder.push_back(k == spec.ladder - 1 ? spec.to : spec.from * std::pow(spec.to / spec.from, static_cast<double>(k) / (spec.ladder - 1)));
   eval_many(ladder);
-  auto dev = [&](double a, int j) {
-    const EnvelopePoint& p = cache.at(a);
-    return p.completed ? p.max_relative[static_cast<std::size_t>(j)] : std::numeric_limits<double>::infinity();
-  };
-  for (int j = 0; j < 3; ++j)
-    for (double th : spec.thresholds) {
-      EnvelopeCrossing c;
-      c.output = kOutputs[j];
-      c.threshold = th;
-      // the best ladder point, and the band within the threshold around it
-      std::size_t best = 0;
-      for (std::size_t i = 1; i < ladder.size(); ++i)
-        if (dev(ladder[i], j) < dev(ladder[best], j)) best = i;
-      if (dev(ladder[best], j) <= th) {
-        std::size_t hi = best, lo = best;
-        while (hi + 1 < ladder.size() && dev(ladder[hi + 1], j) <= th) ++hi;
-        while (lo > 0 && dev(ladder[lo - 1], j) <= th) --lo;
-        auto bisect = [&](double in_a, double out_a) {
-          while (std::abs(std::log(out_a / in_a)) > std::log1p(spec.tolerance)) {
-            const double m = std::sqrt(in_a * out_a);
-            eval_many({m});
-            (dev(m, j) <= th ? in_a : out_a) = m;
+  const bool wind = spec.input == "wind_step";
+  for (Reference ref : {Reference::ReportModel, Reference::Linearization}) {
+    if (wind && ref == Reference::ReportModel) continue;
+    const std::size_t ri = static_cast<std::size_t>(ref);
+    auto dev = [&](double a, int j) {
+      const EnvelopePoint& p = cache.at(a);
+      return p.completed && p.by_reference[ri].available ? p.by_reference[ri].max_relative[static_cast<std::size_t>(j)]
+                                                          : std::numeric_limits<double>::infinity();
+    };
+    for (int j = 0; j < 3; ++j)
+      for (double th : spec.thresholds) {
+        EnvelopeCrossing c;
+        c.output = kOutputs[j];
+        c.threshold = th;
+        c.reference = ref;
+        // the best ladder point, and the band within the threshold around it
+        std::size_t best = 0;
+        for (std::size_t i = 1; i < ladder.size(); ++i)
+          if (dev(ladder[i], j) < dev(ladder[best], j)) best = i;
+        if (dev(ladder[best], j) <= th) {
+          std::size_t hi = best, lo = best;
+          while (hi + 1 < ladder.size() && dev(ladder[hi + 1], j) <= th) ++hi;
+          while (lo > 0 && dev(ladder[lo - 1], j) <= th) --lo;
+          auto bisect = [&](double in_a, double out_a) {
+            while (std::abs(std::log(out_a / in_a)) > std::log1p(spec.tolerance)) {
+              const double m = std::sqrt(in_a * out_a);
+              eval_many({m});
+              (dev(m, j) <= th ? in_a : out_a) = m;
+            }
+            return in_a;
+          };
+          if (hi + 1 < ladder.size()) c.amplitude = bisect(ladder[hi], ladder[hi + 1]);
+          else {
+            c.amplitude = ladder[hi];
+            c.above_range = true;
           }
-          return in_a;
-        };
-        if (hi + 1 < ladder.size()) c.amplitude = bisect(ladder[hi], ladder[hi + 1]);
-        else {
-          c.amplitude = ladder[hi];
-          c.above_range = true;
+          if (lo > 0) c.lower_amplitude = bisect(ladder[lo], ladder[lo - 1]);
         }
-        if (lo > 0) c.lower_amplitude = bisect(ladder[lo], ladder[lo - 1]);
+        out.by_reference[ri].push_back(c);
       }
-      out.crossings.push_back(c);
+  }
+  out.crossings = out.by_reference[static_cast<std::size_t>(wind ? Reference::Linearization : Reference::ReportModel)];
+  // The floor at the smallest amplitude and its attribution: each model-form switch
+  // alone at the report's assumption, then all of them (in `jobs` threads)
+  {
+    out.floor.amplitude = spec.from;
+    out.floor.switches = model_form_switches(spec.input);
+    const std::size_t n = out.floor.switches.size();
+    // runs [0, n): switch i at the report's; n: all of them; n + 1 + i: all but i
+    std::vector<EnvelopePoint> runs(2 * n + 1);
+    std::atomic<std::size_t> next{0};
+    auto worker = [&] {
+      for (std::size_t i; (i = next.fetch_add(1)) < runs.size();) {
+        std::vector<input::Override> extra;
+        if (i < n) extra.push_back({out.floor.switches[i].key, out.floor.switches[i].value});
+        else
+          for (std::size_t k = 0; k < n; ++k)
+            if (i == n || k != i - n - 1) extra.push_back({out.floor.switches[k].key, out.floor.switches[k].value});
+        runs[i] = evaluate_point(spec, spec.from, extra);
+      }
+    };
+    std::vector<std::thread> ts;
+    for (int j = 1; j < std::max(1, jobs); ++j) ts.emplace_back(worker);
+    worker();
+    for (auto& t : ts) t.join();
+    const EnvelopePoint& base = cache.at(spec.from);
+    for (std::size_t i = 0; i < n; ++i) {
+      FloorSwitch& sw = out.floor.switches[i];
+      sw.completed = runs[i].completed && base.completed;
+      sw.reason = runs[i].completed ? base.reason : runs[i].reason;
+      if (sw.completed)
+        for (std::size_t r = 0; r < 2; ++r)
+          for (std::size_t j = 0; j < 3; ++j)
+            sw.change[r][j] = runs[i].by_reference[r].max_relative[j] - base.by_reference[r].max_relative[j];
+      const EnvelopePoint& alone = runs[n + 1 + i];
+      sw.alone_completed = alone.completed;
+      if (alone.completed)
+        for (std::size_t r = 0; r < 2; ++r)
+          for (std::size_t j = 0; j < 3; ++j) sw.alone[r][j] = alone.by_reference[r].max_relative[j];
     }
+    out.floor.all_completed = runs[n].completed;
+    if (runs[n].completed)
+      for (std::size_t r = 0; r < 2; ++r)
+        for (std::size_t j = 0; j < 3; ++j) out.floor.all_report[r][j] = runs[n].by_reference[r].max_relative[j];
+  }
   for (const auto& [a, p] : cache) out.points.push_back(p);
   // The operating-point view: the drive and the loop at a ladder of constant rates.
   {
@@ -334,6 +465,7 @@ EnvelopeResult run_envelope(const EnvelopeSpec& spec, const std::string& dir, in
     io::OutputFile csv(dir + "/results.csv");
     csv << "case," << spec.key << ",completed,reason";
     for (const char* o : kOutputs) csv << ',' << o << "_max_relative," << o << "_rms_relative";
+    for (const char* o : kOutputs) csv << ',' << o << "_vs_linearization_max_relative";
     csv << '\n';
     long k = 0;
     for (const auto& p : out.points) {
@@ -344,6 +476,9 @@ EnvelopeResult run_envelope(const EnvelopeSpec& spec, const std::string& dir, in
       for (int j = 0; j < 3; ++j)
         csv << ',' << (p.completed ? report::JsonWriter::number(p.max_relative[static_cast<std::size_t>(j)]) : "") << ','
             << (p.completed ? report::JsonWriter::number(p.rms_relative[static_cast<std::size_t>(j)]) : "");
+      const Deviation& lin = p.by_reference[static_cast<std::size_t>(Reference::Linearization)];
+      for (int j = 0; j < 3; ++j)
+        csv << ',' << (p.completed && lin.available ? report::JsonWriter::number(lin.max_relative[static_cast<std::size_t>(j)]) : "");
       csv << '\n';
     }
     csv.close();
@@ -353,16 +488,73 @@ EnvelopeResult run_envelope(const EnvelopeSpec& spec, const std::string& dir, in
     report::JsonWriter w(js);
     w.begin_object().field("axis", out.axis).field("model", out.model).field("input", spec.input).field("key", spec.key);
     w.field("units", spec.units).field("deviation", "max over the run of |machine - linear| / max |linear|");
-    w.key("crossings").begin_array();
-    for (const auto& c : out.crossings) {
-      w.begin_object().field("axis", out.axis).field("input", spec.input).field("output", c.output).field("threshold", c.threshold);
-      w.key("amplitude");
-      if (c.amplitude) w.value(*c.amplitude);
-      else w.null();
-      w.field("units", spec.units).field("above_range", c.above_range);
-      w.key("lower_amplitude");
-      if (c.lower_amplitude) w.value(*c.lower_amplitude);
-      else w.null();
+    auto crossings = [&](const std::vector<EnvelopeCrossing>& cs) {
+      w.begin_array();
+      for (const auto& c : cs) {
+        w.begin_object().field("axis", out.axis).field("input", spec.input).field("output", c.output).field("threshold", c.threshold);
+        w.key("amplitude");
+        if (c.amplitude) w.value(*c.amplitude);
+        else w.null();
+        w.field("units", spec.units).field("above_range", c.above_range);
+        w.key("lower_amplitude");
+        if (c.lower_amplitude) w.value(*c.lower_amplitude);
+        else w.null();
+        w.end_object();
+      }
+      w.end_array();
+    };
+    w.key("crossings");
+    crossings(out.crossings);
+    // the two references, each with its crossings and its small-amplitude floor
+    for (Reference ref : {Reference::Linearization, Reference::ReportModel}) {
+      const std::size_t ri = static_cast<std::size_t>(ref);
+      w.key(reference_name(ref)).begin_object();
+      w.field("reference", ref == Reference::Linearization
+                               ? "the machine linearized at its starting state, friction off: the amplitude nonlinearity alone"
+                               : "the report's linear model (Hill 1987): the amplitude nonlinearity and the model form");
+      if (wind && ref == Reference::ReportModel) {
+        w.field("available", false).field("note", "the report's model has no wind input");
+        w.key("crossings").begin_array().end_array();
+        w.key("floor").null();
+        w.end_object();
+        continue;
+      }
+      w.field("available", true);
+      w.key("crossings");
+      crossings(out.by_reference[ri]);
+      w.key("floor").begin_object();
+      const EnvelopePoint& base = cache.at(spec.from);
+      for (std::size_t j = 0; j < 3; ++j) {
+        w.key(kOutputs[j]).begin_object().field("amplitude", out.floor.amplitude).field("units", spec.units);
+        w.key("deviation");
+        if (base.completed) w.value(base.by_reference[ri].max_relative[j]);
+        else w.null();
+        w.key("attribution").begin_object();
+        for (const auto& sw : out.floor.switches) {
+          w.key(sw.name);
+          if (sw.completed) w.value(sw.change[ri][j]);
+          else w.null();
+        }
+        w.end_object();
+        w.key("alone").begin_object();  // the deviation with each effect alone, the others at the report's
+        for (const auto& sw : out.floor.switches) {
+          w.key(sw.name);
+          if (sw.alone_completed) w.value(sw.alone[ri][j]);
+          else w.null();
+        }
+        w.end_object();
+        w.key("with_every_report_assumption");
+        if (out.floor.all_completed) w.value(out.floor.all_report[ri][j]);
+        else w.null();
+        w.end_object();
+      }
+      w.end_object();
+      w.end_object();
+    }
+    w.key("floor_switches").begin_array();
+    for (const auto& sw : out.floor.switches) {
+      w.begin_object().field("switch", sw.name).field("key", sw.key).field("report_value", sw.value).field("completed", sw.completed);
+      if (!sw.completed) w.field("reason", sw.reason);
       w.end_object();
     }
     w.end_array();

@@ -304,7 +304,7 @@ StudySpec parse_study(const std::string& text, const std::string& path, const st
   const input::Document doc(text, path);
   const YAML::Node& root = doc.root();
   doc.require_map(root, "");
-  doc.reject_unknown_keys(root, "", {"scenario", "kind", "grid", "cases", "set", "description"});
+  doc.reject_unknown_keys(root, "", {"scenario", "kind", "grid", "cases", "set", "description", "search"});
   StudySpec s;
   s.file = path;
   s.text = text;
@@ -366,7 +366,39 @@ StudySpec parse_study(const std::string& text, const std::string& path, const st
     doc.fail(g.IsDefined() ? "grid" : "cases", g.IsDefined() ? g : c,
              "a kind: countertorque study varies machine.countertorque_pressure (its answer is the smallest P_ct that keeps "
              "every mesh closed); add it to the " + std::string(g.IsDefined() ? "grid" : "cases"));
+  if (YAML::Node sr = root["search"]; sr.IsDefined()) {
+    if (s.kind != "slew") doc.fail("search", sr, "a search: block belongs to a kind: slew study (the largest slew rate with no valve saturation)");
+    doc.require_map(sr, "search");
+    doc.reject_unknown_keys(sr, "search", {"key", "units", "from", "to", "tolerance"});
+    auto& q = s.search;
+    q.enabled = true;
+    if (YAML::Node n = sr["key"]; n.IsDefined()) q.key = doc.string(n, "search.key");
+    if (YAML::Node n = sr["units"]; n.IsDefined()) q.units = doc.string(n, "search.units");
+    if (std::find(s.keys.begin(), s.keys.end(), q.key) != s.keys.end())
+      doc.fail("search.key", sr, "the searched key " + io::printable(q.key) + " is also a grid key: search it or grid it, not both");
+    q.from = doc.number(doc.required(sr, "search", "from"), "search.from");
+    q.to = doc.number(doc.required(sr, "search", "to"), "search.to");
+    if (!(q.from > 0.0 && q.to > q.from && q.to / q.from <= 1e6))
+      doc.fail("search.to", sr, "expected 0 < from < to <= 1e6 from (the rates searched, bisected in log space)");
+    if (YAML::Node n = sr["tolerance"]; n.IsDefined()) {
+      q.tolerance = doc.number(n, "search.tolerance");
+      if (!(q.tolerance >= 1e-3 && q.tolerance <= 0.5)) doc.fail("search.tolerance", n, "expected a relative width in [0.001, 0.5]");
+    }
+  }
   s.base = study_overrides(doc, overrides);
+  if (s.search.enabled) {
+    // the searched key must be one the scenario takes, at both ends
+    for (double v : {s.search.from, s.search.to}) {
+      std::vector<input::Override> o = case_overrides(s, 0);
+      o.push_back({s.search.key, report::JsonWriter::number(v)});
+      try {
+        (void)simulation::load_scenario(s.scenario, o);
+      } catch (const input::InputError& e) {
+        doc.fail("search.key", root["search"], std::string("the scenario does not take ") + io::printable(s.search.key) + " = " +
+                                                   report::JsonWriter::number(v) + ": " + e.what());
+      }
+    }
+  }
   // The first case must load: a misspelt key or a bad value fails here, before any run.
   const simulation::Scenario first = simulation::load_scenario(s.scenario, case_overrides(s, 0));
   s.setting_columns = setting_names(first);
@@ -788,6 +820,123 @@ long search_countertorque_thresholds(const StudySpec& spec, const std::string& d
   for (const auto& r : found) f << r << '\n';
   f.close();
   return runs.load();
+}
+
+SlewSearchResult search_slew_rates(const StudySpec& spec, const std::string& dir, const ThresholdSearchOptions& o) {
+  SlewSearchResult out;
+  if (spec.kind != "slew" || !spec.search.enabled) return out;
+  const auto& q = spec.search;
+  StudySpec ss = spec;  // the study with the searched key as one more column
+  ss.keys.push_back(q.key);
+  const std::string header = join(results_header(ss));
+  const std::vector<std::string> names = io::split_csv_line(header);
+  const auto col = [&](const char* name) {
+    const auto it = std::find(names.begin(), names.end(), name);
+    return static_cast<std::size_t>(it - names.begin());
+  };
+  const std::size_t sat_col = col("time_in_saturation_s");
+  using Answer = SlewRateAnswer;
+  std::vector<Answer> answers(spec.cases.size());
+  std::vector<std::string> found;
+  std::mutex mu;
+  std::atomic<std::size_t> next{0};
+  std::atomic<long> runs{0};
+  std::atomic<bool> interrupted_any{false};
+  auto worker = [&] {
+    while (!(o.stop && o.stop->load())) {
+      const std::size_t k = next.fetch_add(1);
+      if (k >= spec.cases.size()) return;
+      Answer& a = answers[k];
+      // 0: completed and unsaturated, 1: saturated, 2: failed, 3: interrupted
+      auto run = [&](double v) {
+        std::vector<std::string> values = spec.cases[k];
+        values.push_back(grid_number(v));
+        bool completed = false, interrupted = false;
+        std::string row = run_values(ss, "search", values, o.stop, &completed, &interrupted);
+        if (interrupted) return 3;
+        ++runs;
+        ++a.runs;
+        const std::vector<std::string> cells = io::split_csv_line(row);
+        const double sat = sat_col < cells.size() ? std::strtod(cells[sat_col].c_str(), nullptr) : 0.0;
+        {
+          std::lock_guard<std::mutex> lock(mu);
+          found.push_back(std::move(row));
+        }
+        if (!completed) return 2;
+        return sat > 0.0 ? 1 : 0;
+      };
+      const int r_to = run(q.to);
+      if (r_to == 3) break;
+      if (r_to == 0) {
+        a.lo = q.to;
+        a.status = "above_range";
+        continue;
+      }
+      const int r_from = run(q.from);
+      if (r_from == 3) break;
+      if (r_from != 0) {
+        a.status = r_from == 1 ? "saturated_throughout" : "failed";
+        if (r_from == 1) a.hi = q.from;
+        continue;
+      }
+      double lo = q.from, hi = q.to;
+      bool stopped = false;
+      while (hi / lo - 1.0 > q.tolerance && a.runs < 40) {
+        const double m = std::sqrt(lo * hi);
+        const int r = run(m);
+        if (r == 3) {
+          stopped = true;
+          break;
+        }
+        (r == 0 ? lo : hi) = m;  // a failed run counts as not within
+      }
+      if (stopped) break;
+      a.lo = lo;
+      a.hi = hi;
+      a.status = "bracketed";
+    }
+    if (o.stop && o.stop->load()) interrupted_any = true;
+  };
+  std::vector<std::thread> threads;
+  for (int j = 1; j < std::max(1, std::min<int>(o.jobs, static_cast<int>(spec.cases.size()))); ++j) threads.emplace_back(worker);
+  worker();
+  for (auto& t : threads) t.join();
+  {
+    io::OutputFile f(dir + "/rate_search.csv");
+    f << header << '\n';
+    for (const auto& r : found) f << r << '\n';
+    f.close();
+  }
+  std::ostringstream js;
+  report::JsonWriter w(js);
+  w.begin_object().field("key", q.key).field("units", q.units);
+  w.field("criterion", "the largest value whose run completes with no time in valve saturation (time_in_saturation_s = 0)");
+  w.field("from", q.from).field("to", q.to).field("tolerance", q.tolerance).field("interrupted", interrupted_any.load());
+  w.key("cases").begin_array();
+  for (std::size_t k = 0; k < spec.cases.size(); ++k) {
+    const Answer& a = answers[k];
+    w.begin_object().field("case", static_cast<long>(k));
+    w.key("values").begin_object();
+    for (std::size_t j = 0; j < spec.keys.size(); ++j) w.field(spec.keys[j], spec.cases[k][j]);
+    w.end_object();
+    w.key("largest_unsaturated");
+    if (a.lo) w.value(*a.lo);
+    else w.null();
+    w.key("bracket");
+    if (a.lo && a.hi) w.begin_array().value(*a.lo).value(*a.hi).end_array();
+    else w.null();
+    w.field("status", a.status.empty() ? std::string("not_run") : a.status).field("runs", static_cast<long>(a.runs));
+    w.end_object();
+  }
+  w.end_array().end_object();
+  js << '\n';
+  io::OutputFile f(dir + "/slew.json");
+  f << js.str();
+  f.close();
+  out.runs = runs.load();
+  out.interrupted = interrupted_any.load();
+  out.answers = std::move(answers);
+  return out;
 }
 
 std::size_t check_results_table(const std::string& path, const std::string& text, std::size_t n_keys, long cases) {

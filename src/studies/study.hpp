@@ -16,6 +16,7 @@
 //   set: {duration: 20}             # optional: overrides for every case
 #include <atomic>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,16 @@ struct StudySpec {
   /// SHA-256 of the first case's tabulated profiles (kind: table command and wind,
   /// their times and values): a table file's contents define the cases too.
   std::string tables_sha256;
+  /// kind: slew's `search:` block: per case, the largest value of `key` (the
+  /// trajectory's slew rate by default) whose run never saturates the valve, found by
+  /// bisection (search_slew_rates).
+  struct RateSearch {
+    bool enabled = false;
+    std::string key = "command.max_rate";
+    std::string units = "deg/s";
+    double from = 0.0, to = 0.0;  ///< the range searched, 0 < from < to
+    double tolerance = 0.02;      ///< the bracket's relative width
+  } search;
 };
 
 /// A study file's `scenario` key, resolved against the study file's folder.
@@ -118,6 +129,28 @@ struct ThresholdSearchOptions {
 /// bracket). A group closed from the grid's lowest P_ct on, or never closed, is not
 /// searched. Returns the runs made. Nothing for another kind.
 long search_countertorque_thresholds(const StudySpec& spec, const std::string& dir, const ThresholdSearchOptions& options);
+
+/// The slew study's rate answer (issue 20), found by search: for each case (its grid
+/// values), the largest `spec.search.key` in [from, to] whose run completes with no
+/// time in valve saturation, bisected in log space until hi/lo - 1 <= tolerance.
+/// Statuses: "bracketed" (lo unsaturated, hi saturated), "above_range" (unsaturated
+/// at `to`), "saturated_throughout" (saturated at `from`), "failed" (a run that did
+/// not complete at an end). The runs' rows (the results columns with the search key
+/// added, "search" in the case column) go to DIR/rate_search.csv and the answers to
+/// DIR/slew.json ({"key", "units", "criterion", "tolerance", "cases": [{"values",
+/// "largest_unsaturated", "bracket", "status", "runs"}]}). Nothing without a search
+/// block.
+struct SlewRateAnswer {
+  std::optional<double> lo, hi;  ///< the bracket: no saturation at lo, saturation (or a failed run) at hi
+  std::string status;            ///< bracketed, above_range, saturated_throughout, failed; empty: not run (interrupted)
+  int runs = 0;
+};
+struct SlewSearchResult {
+  long runs = 0;
+  bool interrupted = false;
+  std::vector<SlewRateAnswer> answers;  ///< by case
+};
+SlewSearchResult search_slew_rates(const StudySpec& spec, const std::string& dir, const ThresholdSearchOptions& options);
 
 /// Checks the text of a results table (`path` names it) as --resume and merge do:
 /// the header's field count in every row, case numbers in [0, cases) once each,

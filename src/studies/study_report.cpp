@@ -243,7 +243,8 @@ std::vector<report::Chart> study_charts(const StudyTable& t) {
     }
     // the thresholds and the crossings from envelope.json
     try {
-      const std::string js = read_text(t.dir + "/envelope.json");
+      std::string js = read_text(t.dir + "/envelope.json");
+      js = js.substr(0, js.find("\"against_"));  // the study's own crossings, before the two references'
       std::size_t at = 0;
       std::vector<double> seen;
       while ((at = js.find("\"output\": \"", at)) != std::string::npos) {
@@ -265,7 +266,21 @@ std::vector<report::Chart> study_charts(const StudyTable& t) {
       }
     } catch (const std::exception&) {
     }
-    return {ch};
+    std::vector<report::Chart> charts = {ch};
+    if (t.column("tachometer_vs_linearization_max_relative") >= 0 && t.column("tachometer_max_relative") >= 0) {
+      // the amplitude nonlinearity alone: against the machine's own linearization
+      report::Chart cl = ch;
+      cl.title = "deviation from the machine's own linearization (the amplitude nonlinearity alone)";
+      cl.marks.clear();
+      for (const auto& m : ch.marks)
+        if (!m.vertical) cl.marks.push_back(m);
+      for (auto& se : cl.series) {
+        se.y.clear();
+        for (std::size_t r = 0; r < t.rows.size(); ++r) se.y.push_back(t.number(r, se.label + "_vs_linearization_max_relative"));
+      }
+      charts.push_back(cl);
+    }
+    return charts;
   }
   if (t.kind == "slew") {
     const std::string x = t.column("command.distance") >= 0 ? "command.distance" : t.keys[0];

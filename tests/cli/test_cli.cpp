@@ -667,10 +667,17 @@ TEST(CliBugs, TheIssue12BugsStayFixed) {
   EXPECT_FALSE(std::ifstream(d + "/k1/rates.svg").good());  // --no-plot
   // an interrupt's message in the table's units: SIGINT after 1 s of a long run
   const std::string gust = std::string(ANTSERVO_SOURCE_DIR) + "/config/scenarios/slew-70m-elevation-saturating.yaml";
+  // (sent 1 s after the process catches SIGINT, as below: a fixed delay from the
+  // start could land before the guard on a loaded machine, and the default action
+  // ends the process without a word)
   const std::string log = d + "/interrupt.txt";
-  const int rc = std::system(("timeout -s INT 1 " + std::string(ANTSERVO_EXE) + " simulate " + gust +
-                              " --no-plot --set duration=100000 --set output_interval=10 --out " + d + "/int > " + log + " 2>&1")
-                                 .c_str());
+  std::ofstream(d + "/interrupt.sh") << std::string(ANTSERVO_EXE) + " simulate " + gust +
+                                            " --no-plot --set duration=100000 --set output_interval=10 --out " + d + "/int > " + log +
+                                            " 2>&1 & p=$!; i=0; while [ $i -lt 3000 ]; do"
+                                            " m=$(awk '/^SigCgt/ {print $2}' /proc/$p/status 2>/dev/null); "
+                                            "[ -n \"$m\" ] && [ $(( 0x$m & 2 )) -ne 0 ] && break; sleep 0.01; i=$((i + 1)); done; "
+                                            "sleep 1; kill -INT $p; wait $p\n";
+  const int rc = std::system(("bash " + d + "/interrupt.sh").c_str());
   EXPECT_NE(rc, 0);
   CliRun b{1, slurp(log), ""};
   EXPECT_TRUE(contains(b.out, "interrupted at t = ")) << b.out;
