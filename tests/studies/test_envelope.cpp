@@ -96,7 +96,8 @@ TEST(Envelope, TheSqrtValveAloneAgainstAnIndependentModelOfTheReportsEquations) 
   // The 70-m elevation machine with every model-form effect at the report's
   // assumption but the square-root orifice valve (critically lapped, no damper in the
   // meshes, the ideal countertorque, no air, friction or backlash). The reference is an
-  // independent program written from the spec alone (the report's lumped equations with
+  // independent program written from the spec alone (validation/independent/
+  // sqrt_valve_envelope.cpp: the report's lumped equations with
   // the four-edge sqrt valve, the 10 mA current limit and the drive's printed
   // calibration; RK4 at 0.25/0.125/0.0625 ms, exact matrix exponentials for the linear
   // responses; no code of this project), which gives for the tachometer:
