@@ -363,7 +363,9 @@ int run_study(int argc, char** argv) {
     const studies::SlewSearchResult sr = studies::search_slew_rates(spec, opt.out, so);
     searched += sr.runs;
     search_interrupted = sr.interrupted;
-    std::printf("largest %s with no valve saturation (%s, bisected to %g %%; %ld runs; %s/slew.json, %s/rate_search.csv):\n", spec.search.key.c_str(),
+    std::string searched_keys;
+    for (const auto& key : spec.search.keys) searched_keys += (searched_keys.empty() ? "" : " = ") + key;
+    std::printf("largest %s with no valve saturation (%s, bisected to %g %%; %ld runs; %s/slew.json, %s/rate_search.csv):\n", searched_keys.c_str(),
                 spec.search.units.c_str(), 100.0 * spec.search.tolerance, sr.runs, opt.out.c_str(), opt.out.c_str());
     for (std::size_t k = 0; k < sr.answers.size(); ++k) {
       const auto& a = sr.answers[k];

@@ -372,10 +372,19 @@ StudySpec parse_study(const std::string& text, const std::string& path, const st
     doc.reject_unknown_keys(sr, "search", {"key", "units", "from", "to", "tolerance"});
     auto& q = s.search;
     q.enabled = true;
-    if (YAML::Node n = sr["key"]; n.IsDefined()) q.key = doc.string(n, "search.key");
+    if (YAML::Node n = sr["key"]; n.IsDefined()) {
+      q.keys.clear();
+      if (n.IsSequence()) {
+        if (n.size() == 0 || n.size() > 4) doc.fail("search.key", n, "expected a key or a list of 1 to 4 keys set to the same value");
+        for (std::size_t i = 0; i < n.size(); ++i) q.keys.push_back(doc.string(n[i], "search.key[" + std::to_string(i) + "]"));
+      } else {
+        q.keys.push_back(doc.string(n, "search.key"));
+      }
+    }
     if (YAML::Node n = sr["units"]; n.IsDefined()) q.units = doc.string(n, "search.units");
-    if (std::find(s.keys.begin(), s.keys.end(), q.key) != s.keys.end())
-      doc.fail("search.key", sr, "the searched key " + io::printable(q.key) + " is also a grid key: search it or grid it, not both");
+    for (const std::string& key : q.keys)
+      if (std::find(s.keys.begin(), s.keys.end(), key) != s.keys.end())
+        doc.fail("search.key", sr, "the searched key " + io::printable(key) + " is also a grid key: search it or grid it, not both");
     q.from = doc.number(doc.required(sr, "search", "from"), "search.from");
     q.to = doc.number(doc.required(sr, "search", "to"), "search.to");
     if (!(q.from > 0.0 && q.to > q.from && q.to / q.from <= 1e6))
@@ -390,11 +399,11 @@ StudySpec parse_study(const std::string& text, const std::string& path, const st
     // the searched key must be one the scenario takes, at both ends
     for (double v : {s.search.from, s.search.to}) {
       std::vector<input::Override> o = case_overrides(s, 0);
-      o.push_back({s.search.key, report::JsonWriter::number(v)});
+      for (const std::string& key : s.search.keys) o.push_back({key, report::JsonWriter::number(v)});
       try {
         (void)simulation::load_scenario(s.scenario, o);
       } catch (const input::InputError& e) {
-        doc.fail("search.key", root["search"], std::string("the scenario does not take ") + io::printable(s.search.key) + " = " +
+        doc.fail("search.key", root["search"], std::string("the scenario does not take ") + io::printable(s.search.keys.front()) + " = " +
                                                    report::JsonWriter::number(v) + ": " + e.what());
       }
     }
@@ -827,7 +836,7 @@ SlewSearchResult search_slew_rates(const StudySpec& spec, const std::string& dir
   if (spec.kind != "slew" || !spec.search.enabled) return out;
   const auto& q = spec.search;
   StudySpec ss = spec;  // the study with the searched key as one more column
-  ss.keys.push_back(q.key);
+  for (const std::string& key : q.keys) ss.keys.push_back(key);
   const std::string header = join(results_header(ss));
   const std::vector<std::string> names = io::split_csv_line(header);
   const auto col = [&](const char* name) {
@@ -850,7 +859,7 @@ SlewSearchResult search_slew_rates(const StudySpec& spec, const std::string& dir
       // 0: completed and unsaturated, 1: saturated, 2: failed, 3: interrupted
       auto run = [&](double v) {
         std::vector<std::string> values = spec.cases[k];
-        values.push_back(grid_number(v));
+        for (std::size_t j = 0; j < q.keys.size(); ++j) values.push_back(grid_number(v));
         bool completed = false, interrupted = false;
         std::string row = run_values(ss, "search", values, o.stop, &completed, &interrupted);
         if (interrupted) return 3;
@@ -909,7 +918,9 @@ SlewSearchResult search_slew_rates(const StudySpec& spec, const std::string& dir
   }
   std::ostringstream js;
   report::JsonWriter w(js);
-  w.begin_object().field("key", q.key).field("units", q.units);
+  w.begin_object().key("keys").begin_array();
+  for (const std::string& key : q.keys) w.value(key);
+  w.end_array().field("units", q.units);
   w.field("criterion", "the largest value whose run completes with no time in valve saturation (time_in_saturation_s = 0)");
   w.field("from", q.from).field("to", q.to).field("tolerance", q.tolerance).field("interrupted", interrupted_any.load());
   w.key("cases").begin_array();

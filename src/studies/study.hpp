@@ -47,7 +47,9 @@ struct StudySpec {
   /// bisection (search_slew_rates).
   struct RateSearch {
     bool enabled = false;
-    std::string key = "command.max_rate";
+    /// the key searched, or keys set to the same value (the trajectory's rate and the
+    /// loop's rate limit together: the rate the axis slews at)
+    std::vector<std::string> keys{"command.max_rate"};
     std::string units = "deg/s";
     double from = 0.0, to = 0.0;  ///< the range searched, 0 < from < to
     double tolerance = 0.02;      ///< the bracket's relative width
@@ -131,13 +133,13 @@ struct ThresholdSearchOptions {
 long search_countertorque_thresholds(const StudySpec& spec, const std::string& dir, const ThresholdSearchOptions& options);
 
 /// The slew study's rate answer (issue 20), found by search: for each case (its grid
-/// values), the largest `spec.search.key` in [from, to] whose run completes with no
+/// values), the largest value of `spec.search.keys` in [from, to] whose run completes with no
 /// time in valve saturation, bisected in log space until hi/lo - 1 <= tolerance.
 /// Statuses: "bracketed" (lo unsaturated, hi saturated), "above_range" (unsaturated
 /// at `to`), "saturated_throughout" (saturated at `from`), "failed" (a run that did
 /// not complete at an end). The runs' rows (the results columns with the search key
 /// added, "search" in the case column) go to DIR/rate_search.csv and the answers to
-/// DIR/slew.json ({"key", "units", "criterion", "tolerance", "cases": [{"values",
+/// DIR/slew.json ({"keys", "units", "criterion", "tolerance", "cases": [{"values",
 /// "largest_unsaturated", "bracket", "status", "runs"}]}). Nothing without a search
 /// block.
 struct SlewRateAnswer {

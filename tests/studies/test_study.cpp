@@ -182,6 +182,14 @@ TEST(Study, BadStudyFilesAreClearErrors) {
       {"grid:\n  d1: {from: 0, to: 1, count: 10000}\n  d2: {from: 0, to: 1, count: 10000}\n  d3: {from: 0, to: 1, count: 2}\n",
        "at most 100000 cases"},
       {"bogus: 1\ngrid:\n  damping: [0.01]\n", "bogus"},
+      // the slew study's rate search (issue 20)
+      {"grid:\n  damping: [0.01]\nsearch: {from: 0.1, to: 0.3}\n", "belongs to a kind: slew study"},
+      {"kind: slew\ngrid:\n  command.max_rate: [0.2]\nsearch: {from: 0.1, to: 0.3}\n", "also a grid key"},
+      {"kind: slew\ngrid:\n  damping: [0.01]\nsearch: {from: 0.3, to: 0.1}\n", "search.to"},
+      {"kind: slew\ngrid:\n  damping: [0.01]\nsearch: {to: 0.3}\n", "search.from"},
+      {"kind: slew\ngrid:\n  damping: [0.01]\nsearch: {from: 0.1, to: 0.3, tolerance: 0.9}\n", "search.tolerance"},
+      {"kind: slew\ngrid:\n  damping: [0.01]\nsearch: {key: command.max_rat, from: 0.1, to: 0.3}\n", "max_rat"},
+      {"kind: slew\ngrid:\n  damping: [0.01]\nsearch: {from: 0.1, to: 0.3, step: 2}\n", "step"},
   };
   for (const auto& c : cases) {
     const std::string d = dir_for("bad");
