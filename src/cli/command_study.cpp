@@ -207,6 +207,14 @@ std::string default_folder(const std::string& file) {
   return stem;
 }
 
+/// " and down to A" for a crossing whose band has a lower edge (friction), else "".
+std::string lower_text(const studies::EnvelopeCrossing& c) {
+  if (!c.lower_amplitude) return "";
+  char b[64];
+  std::snprintf(b, sizeof b, " and down to %.4g", *c.lower_amplitude);
+  return b;
+}
+
 int run_envelope_study(const Arguments& args) {
   if (args.has("--shard") || args.flags.count("--resume") || args.flags.count("--slurm"))
     throw UsageError("kind: envelope runs whole (its bisection needs every amplitude before it): no --shard, --resume or --slurm");
@@ -225,7 +233,7 @@ int run_envelope_study(const Arguments& args) {
     if (c.amplitude)
       std::printf("  %-14s %5.1f %%  within up to %.4g %s%s%s\n", c.output.c_str(), 100.0 * c.threshold, *c.amplitude, spec.units.c_str(),
                   c.above_range ? " (the top of the range searched)" : "",
-                  c.lower_amplitude ? (" and down to " + report::JsonWriter::number(*c.lower_amplitude)).c_str() : "");
+                  lower_text(c).c_str());
     else
       std::printf("  %-14s %5.1f %%  not within at any amplitude searched\n", c.output.c_str(), 100.0 * c.threshold);
   }
@@ -235,8 +243,8 @@ int run_envelope_study(const Arguments& args) {
     std::printf("  against the machine's own linearization (the amplitude nonlinearity alone):\n");
     for (const auto& c : lin) {
       if (c.amplitude)
-        std::printf("  %-14s %5.1f %%  within up to %.4g %s%s\n", c.output.c_str(), 100.0 * c.threshold, *c.amplitude, spec.units.c_str(),
-                    c.above_range ? " (the top of the range searched)" : "");
+        std::printf("  %-14s %5.1f %%  within up to %.4g %s%s%s\n", c.output.c_str(), 100.0 * c.threshold, *c.amplitude, spec.units.c_str(),
+                    c.above_range ? " (the top of the range searched)" : "", lower_text(c).c_str());
       else
         std::printf("  %-14s %5.1f %%  not within at any amplitude searched\n", c.output.c_str(), 100.0 * c.threshold);
     }
