@@ -12,6 +12,7 @@
 #include "cli/machine_arguments.hpp"
 #include "cli/commands.hpp"
 #include "io/output_file.hpp"
+#include "io/text.hpp"
 #include "studies/envelope.hpp"
 #include "studies/pointing.hpp"
 #include "model/units.hpp"
@@ -97,6 +98,27 @@ int run_simulate(int argc, char** argv) {
     const auto loop = simulation::position_loop_figures(params);
     if (!loop.empty()) std::printf("position loop:\n");
     for (const auto& f : loop) std::printf("  %-38s %14.6g  %s\n", f.key.c_str(), f.value, f.source.c_str());
+    if (sc.simulation.integrator == simulation::Integrator::Cvode) {
+      // where the run starts: the trim of the inputs at t = 0 (or rest), as the
+      // time series' first row would give it
+      const multibody::AxisMachine machine(params, sc.inputs());
+      simulation::SimulationResult info;
+      const std::vector<double> y = simulation::initial_state_vector(machine, sc.simulation, &info);
+      const multibody::MachineSample s0 = machine.sample(0.0, y.data(), sc.inputs());
+      simulation::RunSummarizer summarizer(sc, params);
+      summarizer.add(s0);
+      std::ostringstream row;
+      simulation::write_timeseries_row(row, {s0, summarizer, params.gear_ratio});
+      const std::vector<std::string> names = io::split_csv_line(simulation::timeseries_header()), values = io::split_csv_line(row.str());
+      std::printf("start at t = 0 (initial: %s", info.initial_mode.c_str());
+      if (info.initial_mode == "trim")
+        std::printf("; trim %s, residual |ydot| %.3g of the rest state's, %d Newton iterations%s%s", info.trim_converged ? "converged" : "NOT converged",
+                    info.trim_residual_relative, info.trim_iterations, info.trim_problem.empty() ? "" : ": ", info.trim_problem.c_str());
+      if (info.breakaways_at_start > 0) std::printf("; %d friction joints slip at once (load above breakaway)", info.breakaways_at_start);
+      std::printf("):\n");
+      for (std::size_t i = 0; i < names.size() && i < values.size(); ++i)
+        if (names[i] != "time_s") std::printf("  %-38s %14s\n", names[i].c_str(), values[i].c_str());
+    }
     return kExitOk;
   }
   const multibody::AxisMachine machine(params, sc.inputs());

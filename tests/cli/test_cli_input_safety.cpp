@@ -7,7 +7,11 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
+#include <cstring>
+#include <sstream>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -16,6 +20,7 @@
 #include <vector>
 
 #include "cli/cli_helpers.hpp"
+#include "io/text.hpp"
 
 namespace {
 
@@ -265,6 +270,27 @@ TEST(CliDrive, DescribeAndTheSummarysDriveBlockGiveEveryNumberWithItsSource) {
   EXPECT_DOUBLE_EQ(drive["valve_damping_share"]["value"].as<double>(), 0.5);
   EXPECT_EQ(drive["valve_damping_share"]["source"].as<std::string>(), "scenario (drive.valve_damping_share)");
   EXPECT_EQ(drive["leakage_coefficient_m3_s_Pa"]["source"].as<std::string>().rfind("derived: ", 0), 0u);
+  // --describe states where the run starts (issue 20: the trim at t = 0): the time
+  // series' first row, every column by name
+  const CliRun ds = run("simulate " + sc + " --describe --set drive.valve_damping_share=0.5");
+  ASSERT_EQ(ds.code, 0) << ds.out;
+  EXPECT_TRUE(contains(ds.stdout_text, "start at t = 0 (initial: trim; trim converged")) << ds.out;
+  {
+    std::istringstream ts(read(out + "/timeseries.csv"));
+    std::string header, first;
+    std::getline(ts, header);
+    std::getline(ts, first);
+    const auto names = antservo::io::split_csv_line(header), values = antservo::io::split_csv_line(first);
+    for (const char* col : {"mesh1_torque_Nm", "mesh3_torque_Nm", "P_A_psia", "encoder_error_mdeg", "valve_current_mA"}) {
+      const std::size_t i = static_cast<std::size_t>(std::find(names.begin(), names.end(), col) - names.begin());
+      ASSERT_LT(i, values.size()) << col;
+      const std::size_t at = ds.stdout_text.find(std::string("  ") + col + " ");
+      ASSERT_NE(at, std::string::npos) << col << ds.out;
+      EXPECT_NEAR(std::strtod(ds.stdout_text.c_str() + at + 2 + std::strlen(col), nullptr), std::strtod(values[i].c_str(), nullptr),
+                  1e-5 * std::max(1.0, std::abs(std::strtod(values[i].c_str(), nullptr))))
+          << col;
+    }
+  }
   // hand check: V (P_S - P_R) = 3e-5 m^3/rad x 2250 psi = 465.4 N m at the motor shaft
   EXPECT_NEAR(drive["motor_torque_at_supply_Nm"]["value"].as<double>(), 3e-5 * 2250 * 6894.757293168361, 1e-9);
   const CliRun both = run("simulate " + sc + " --set drive.valve_damping_share=0.5 --set drive.operating_rate=0.004");
