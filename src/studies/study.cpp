@@ -49,6 +49,15 @@ const std::vector<std::string> kKinds = {"grid", "countertorque", "slew"};
 
 /// The integrator's counts after the summary's fields (summary.json's
 /// integrator_statistics, the wall-clock ones apart).
+/// The text columns after the numbers: where the run started (summary.json's
+/// initial.mode) and what the command asks that the machine cannot give (summary's
+/// warnings, joined with "; ").
+const char* const kTextColumns[] = {"initial.mode", "warnings"};
+bool is_text_column(const std::string& name) {
+  for (const char* c : kTextColumns)
+    if (name == c) return true;
+  return false;
+}
 const char* const kStatColumns[] = {"integrator_statistics.steps", "integrator_statistics.rhs_evaluations",
                                     "integrator_statistics.jacobian_evaluations", "integrator_statistics.error_test_failures",
                                     "integrator_statistics.nonlinear_iterations", "integrator_statistics.nonlinear_failures",
@@ -432,6 +441,7 @@ std::vector<std::string> results_header(const StudySpec& spec) {
   for (const auto& f : simulation::summary_fields()) h.push_back(f.name);
   for (const auto& n : spec.setting_columns) h.push_back(n);
   for (const char* n : kStatColumns) h.push_back(n);
+  for (const char* n : kTextColumns) h.push_back(n);
   h.push_back("wall_time_s");
   return h;
 }
@@ -522,13 +532,17 @@ std::string run_values(const StudySpec& spec, const std::string& label, const st
     for (long v : {res.stats.steps, res.stats.rhs_evaluations, res.stats.jacobian_evaluations, res.stats.error_test_failures,
                    res.stats.nonlinear_iterations, res.stats.nonlinear_failures, res.stats.root_stops})
       row.push_back(std::to_string(v));
+    row.push_back(res.initial_mode);
+    std::string warnings;
+    for (const auto& w : sum.warnings) warnings += (warnings.empty() ? "" : "; ") + w;
+    row.push_back(warnings);
     row.push_back(report::JsonWriter::number(res.stats.wall_seconds));
   } catch (const std::exception& e) {
     *completed = false;
     *interrupted = stop && stop->load();
     row.push_back("0");
     row.push_back(e.what());
-    for (std::size_t i = 0; i < n_scalars + 1; ++i) row.emplace_back();
+    for (std::size_t i = 0; i < n_scalars + 1 + std::size(kTextColumns); ++i) row.emplace_back();
   }
   return join(row);
 }
@@ -593,6 +607,11 @@ std::map<long, TableRow> read_results(const std::string& path, const std::string
     for (std::size_t j = n_keys + 3; j < cells.size(); ++j) {
       const std::string& c = cells[j];
       if (c.empty()) continue;
+      if (is_text_column(names[j])) {
+        if (const std::string problem = io::text_problem(c); !problem.empty())
+          throw input::InputError(path, ln, names[j], "expected a line of text, got one with " + problem);
+        continue;
+      }
       char* end = nullptr;
       const double v = std::strtod(c.c_str(), &end);
       if (end != c.c_str() + c.size() || !std::isfinite(v) || std::isspace(static_cast<unsigned char>(c[0])))

@@ -397,6 +397,7 @@ std::string write_study_report(const std::string& dir) {
     for (const auto& h : t.header)
       if (h.find("_relative") != std::string::npos) cols.push_back(h);
   cols.push_back("reason");
+  if (t.column("warnings") >= 0) cols.push_back("warnings");  // what a case's command asks that the machine cannot give
   h << "<h2>Cases</h2>\n<table><tr>";
   for (const auto& c : cols) h << "<th>" << report::xml_escape(c) << "</th>";
   h << "</tr>\n";

@@ -11,6 +11,7 @@
 
 #include "model/yaml_util.hpp"
 #include "studies/study.hpp"
+#include "studies/study_report.hpp"
 
 using namespace antservo;
 namespace fs = std::filesystem;
@@ -200,4 +201,31 @@ TEST(Study, BadStudyFilesAreClearErrors) {
       EXPECT_NE(std::string(e.what()).find(c.part), std::string::npos) << c.body << " -> " << e.what();
     }
   }
+}
+
+TEST(Study, TheTableCarriesWhereEachRunStartedAndItsWarnings) {
+  // Issue 20: the study's columns carry summary.json's initial.mode and its warnings
+  // (joined with "; "): a case whose trajectory is beyond the loop's acceleration
+  // limit says so, the one within it has an empty cell.
+  const std::string d = dir_for("warnings");
+  std::ofstream(d + "/scenario.yaml") << "name: slew\nmodel: dsn70m-elevation\n"
+                                         "units: {angle: deg, rate: deg/s, torque: N-m, pressure: psi, time: s}\n"
+                                         "machine: {friction: false, position_loop: {type: p, kp: 1.0, rate_limit: 0.23, accel_limit: 0.2}}\n"
+                                         "command: {kind: slew, time: 0.5, distance: 0.1, max_rate: 0.2, max_accel: 0.15}\n"
+                                         "duration: 2\noutput_interval: 0.05\n";
+  std::ofstream(d + "/study.yaml") << "scenario: scenario.yaml\ngrid:\n  machine.position_loop.accel_limit: [0.1, 0.2]\n";
+  const studies::StudySpec spec = studies::load_study(d + "/study.yaml");
+  studies::StudyOptions o;
+  o.out = d + "/out";
+  o.jobs = 1;
+  studies::run_study(spec, o);
+  const studies::StudyTable t = studies::read_study_table(o.out);
+  ASSERT_EQ(t.rows.size(), 2u);
+  const int mode = t.column("initial.mode"), warn = t.column("warnings");
+  ASSERT_GE(mode, 0);
+  ASSERT_GE(warn, 0);
+  EXPECT_EQ(t.rows[0][static_cast<std::size_t>(mode)], "trim");
+  EXPECT_NE(t.rows[0][static_cast<std::size_t>(warn)].find("acceleration"), std::string::npos) << t.rows[0][static_cast<std::size_t>(warn)];
+  EXPECT_EQ(t.rows[1][static_cast<std::size_t>(warn)], "");
+  EXPECT_EQ(t.number(0, "warnings_count"), 1.0);
 }
