@@ -57,16 +57,20 @@ gtest_discover_tests(antservo_nonlinear_tests DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(antservo_tests DISCOVERY_TIMEOUT 60)
 
 # antservo study --slurm on a one-node cluster started on this machine (root, from
-# Debian's slurm-wlm and munge): fails with the reason when the cluster cannot start.
+# Debian's slurm-wlm and munge): skipped with the reason (77) when not root or the
+# packages are missing (a failure when ANTSERVO_REQUIRE_ALL_TESTS=1, as in .ci/run);
+# fails with the reason when the cluster cannot start.
 add_test(NAME StudySlurm.OneNodeClusterMatchesTheJobsRun
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/test_study_slurm.sh $<TARGET_FILE:antservo> ${PROJECT_SOURCE_DIR})
-set_tests_properties(StudySlurm.OneNodeClusterMatchesTheJobsRun PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+set_tests_properties(StudySlurm.OneNodeClusterMatchesTheJobsRun PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE SKIP_RETURN_CODE 77
+                     LABELS "needs-root;needs-slurm")
 
 # antservo report's page in headless Chromium (Debian's chromium) and its charts by
-# rsvg-convert (librsvg2-bin).
+# rsvg-convert (librsvg2-bin); skipped (77) without them, as the Slurm test.
 add_test(NAME StudyReport.OpensInHeadlessChromiumWithEveryPlot
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/test_report_chromium.sh $<TARGET_FILE:antservo>)
-set_tests_properties(StudyReport.OpensInHeadlessChromiumWithEveryPlot PROPERTIES TIMEOUT 300)
+set_tests_properties(StudyReport.OpensInHeadlessChromiumWithEveryPlot PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77
+                     LABELS "needs-browser")
 
 # The C++ package: installed into a temporary prefix and used by a consumer through
 # find_package(antservo), pkg-config and add_subdirectory (tests/package).

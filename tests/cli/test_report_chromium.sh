@@ -9,8 +9,16 @@ set -uo pipefail
 exe="$1"
 work="$(mktemp -d /tmp/antservo-report-test.XXXXXX)"
 fail() { echo "FAIL: $*" >&2; exit 1; }
-command -v chromium >/dev/null || fail "chromium not found (scripts/install-deps.sh installs it)"
-command -v rsvg-convert >/dev/null || fail "rsvg-convert not found (scripts/install-deps.sh installs librsvg2-bin)"
+# Skipped (ctest SKIP_RETURN_CODE 77, with the reason) where the browser or the SVG
+# renderer is missing; CI installs both (scripts/install-deps.sh) and runs it.
+# ANTSERVO_REQUIRE_ALL_TESTS=1 (.ci/run) turns a skip into a failure.
+skip() {
+  echo "SKIP: $*"
+  [ "${ANTSERVO_REQUIRE_ALL_TESTS:-0}" = 1 ] && fail "ANTSERVO_REQUIRE_ALL_TESTS is set"
+  exit 77
+}
+command -v chromium >/dev/null || skip "chromium not found (scripts/install-deps.sh installs it)"
+command -v rsvg-convert >/dev/null || skip "rsvg-convert not found (scripts/install-deps.sh installs librsvg2-bin)"
 cat > "$work/scenario.yaml" <<YAML
 name: ramp
 model: dsn70m-azimuth

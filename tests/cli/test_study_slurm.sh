@@ -9,6 +9,21 @@ exe="$1"
 src="$2"
 work="$(mktemp -d /tmp/antservo-slurm-test.XXXXXX)"
 cluster="$work/cluster"
+# Skipped (ctest SKIP_RETURN_CODE 77, with the reason) where the cluster cannot be
+# had: not root, or Slurm and munge not installed. CI runs as root with both, so
+# there a cluster that does not start is a failure.
+# ANTSERVO_REQUIRE_ALL_TESTS=1 (.ci/run) turns a skip into a failure.
+skip() {
+  echo "SKIP: $*"
+  [ "${ANTSERVO_REQUIRE_ALL_TESTS:-0}" = 1 ] && { echo "FAIL: ANTSERVO_REQUIRE_ALL_TESTS is set" >&2; exit 1; }
+  exit 77
+}
+if [ "$(id -u)" -ne 0 ]; then
+  skip "the one-node Slurm cluster runs its daemons as root; this is uid $(id -u)"
+fi
+for b in munged slurmctld slurmd sbatch sinfo; do
+  command -v "$b" >/dev/null || skip "$b not found (scripts/install-deps.sh installs slurm-wlm and munge)"
+done
 cleanup() { "$src/tests/cli/slurm_cluster.sh" stop "$cluster"; }
 trap cleanup EXIT
 if ! out="$("$src/tests/cli/slurm_cluster.sh" start "$cluster" 2>&1)"; then
