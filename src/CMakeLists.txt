@@ -129,11 +129,22 @@ target_link_libraries(antservo_cli PUBLIC antservo_linear antservo_physics)
 # hands the nonlinear ones to antservo-machine beside it, which runs every command.
 add_executable(antservo cli/main.cpp)
 target_link_libraries(antservo PRIVATE antservo_cli antservo_linear)
+target_compile_definitions(antservo PRIVATE ANTSERVO_VERSION="${PROJECT_VERSION}")
 # antservo is linked statically where it can be: on this virtual machine every page
 # fault costs about 20 us, and the static program starts in 3 ms instead of 5
 # (docs/benchmarks.md). Not under the sanitizers, whose runtimes are shared.
+# Flags set from outside (CMAKE_CXX_FLAGS, CMAKE_EXE_LINKER_FLAGS: a sanitizer, a
+# coverage build) may forbid -static: it is used only when a static link with the
+# flags in force succeeds.
 option(ANTSERVO_STATIC_PROGRAM "Link the linear program antservo statically (when libyaml-cpp.a exists)" ON)
 if(ANTSERVO_STATIC_PROGRAM AND ANTSERVO_YAML_CPP_ARCHIVE AND NOT ANTSERVO_SANITIZE AND NOT ANTSERVO_BUILD_FUZZERS)
+  include(CheckCXXSourceCompiles)
+  set(CMAKE_REQUIRED_LINK_OPTIONS -static)
+  check_cxx_source_compiles("#include <string>\nint main() { return static_cast<int>(std::string(\"x\").size()) - 1; }"
+                            ANTSERVO_STATIC_LINK_WORKS)
+  unset(CMAKE_REQUIRED_LINK_OPTIONS)
+endif()
+if(ANTSERVO_STATIC_PROGRAM AND ANTSERVO_YAML_CPP_ARCHIVE AND NOT ANTSERVO_SANITIZE AND NOT ANTSERVO_BUILD_FUZZERS AND ANTSERVO_STATIC_LINK_WORKS)
   set_target_properties(antservo PROPERTIES ANTSERVO_STATIC ON)
   target_include_directories(antservo PRIVATE $<TARGET_PROPERTY:yaml-cpp,INTERFACE_INCLUDE_DIRECTORIES>)
   target_link_options(antservo PRIVATE -static)
@@ -147,7 +158,7 @@ add_executable(antservo_machine
   cli/command_study.cpp
   cli/command_report.cpp
 )
-target_compile_definitions(antservo_machine PRIVATE ANTSERVO_MACHINE_PROGRAM=1)
+target_compile_definitions(antservo_machine PRIVATE ANTSERVO_MACHINE_PROGRAM=1 ANTSERVO_VERSION="${PROJECT_VERSION}")
 target_link_libraries(antservo_machine PRIVATE antservo_cli antservo_linear antservo_nonlinear)
 set_target_properties(antservo_machine PROPERTIES OUTPUT_NAME antservo-machine)
 # every command can name either program (tests, benchmarks): build both

@@ -77,7 +77,7 @@ int main(int argc, char** argv) {
   }
   const std::string cmd = argv[1];
   if (cmd == "-h" || cmd == "--help" || cmd == "help" || cmd == "--version") {
-    std::cout << (cmd == "--version" ? std::string("antservo 0.1.0\n") : std::string(kHelp));
+    std::cout << (cmd == "--version" ? std::string("antservo " ANTSERVO_VERSION "\n") : std::string(kHelp));
     try {
       antservo::io::check_stdout();  // the help into /dev/full is a failure too
     } catch (const antservo::io::WriteError& e) {
