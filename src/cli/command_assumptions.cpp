@@ -75,7 +75,7 @@ int run_assumptions(int argc, char** argv) {
       start = comma + 1;
     }
   }
-  const auto results = simulation::assumption_ladder(args.positional[0], set_overrides(args), key, values, analysis::log_space(0.1, 300.0, 400));
+  const auto results = studies::assumption_ladder(args.positional[0], set_overrides(args), key, values, analysis::log_space(0.1, 300.0, 400));
   int rc = kExitOk;
   if (format == "json") {
     report::JsonWriter w(std::cout);

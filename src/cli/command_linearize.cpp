@@ -63,18 +63,18 @@ int run_linearize(int argc, char** argv) {
     std::cerr << "antservo linearize: the run to the operating point stopped: " << res.stop_reason << "\n";
     return kExitFailure;
   }
-  const auto lin = simulation::linearize_machine(machine, res.end_time, res.final_y);
+  const auto lin = studies::linearize_machine(machine, res.end_time, res.final_y);
   // The analytic reference: the closed rate loop, or for a position-command scenario
-  // that loop closed by the machine's position loop (simulation::analytic_reference).
-  const linear::StateSpace reference = simulation::analytic_reference(params, lin.position_input);
+  // that loop closed by the machine's position loop (studies::analytic_reference).
+  const linear::StateSpace reference = studies::analytic_reference(params, lin.position_input);
   const char* reference_name = lin.position_input ? "closed position loop" : "closed-loop F";
   const auto analytic = analysis::poles(reference.F);
-  const auto id = simulation::identify_modes(lin.eigenvalues, analytic);
-  const simulation::ExtraModeKinds kinds = simulation::extra_mode_kinds(params);
+  const auto id = studies::identify_modes(lin.eigenvalues, analytic);
+  const studies::ExtraModeKinds kinds = studies::extra_mode_kinds(params);
   double worst = 0.0;
   for (double e : id.relative_error) worst = std::max(worst, e);
-  const simulation::FrequencyResponseComparison fr =
-      simulation::compare_frequency_response(lin, reference, analysis::log_space(0.1, 300.0, 400));
+  const studies::FrequencyResponseComparison fr =
+      studies::compare_frequency_response(lin, reference, analysis::log_space(0.1, 300.0, 400));
   const std::string input_name = lin.position_input ? "position command" : "rate command";
   if (!bode.empty()) {
     std::vector<report::BodeSeries> series;
@@ -191,7 +191,7 @@ int run_linearize(int argc, char** argv) {
     w.key("extra").begin_array();
     for (const auto& e : id.extra)
       w.begin_object().key("eigenvalue").begin_array().value(e.real()).value(e.imag()).end_array()
-          .field("kind", simulation::classify_extra_mode(e, kinds)).end_object();
+          .field("kind", studies::classify_extra_mode(e, kinds)).end_object();
     w.end_array().end_object();
     return kExitOk;
   }
@@ -208,7 +208,7 @@ int run_linearize(int argc, char** argv) {
               input_name.c_str(), fr.worst_relative_difference[0], fr.worst_relative_difference[1],
               fr.worst_relative_difference[2]);
   std::printf("extra machine modes:\n");
-  for (const auto& e : id.extra) std::printf("%13.5E %13.5E  %s\n", e.real(), e.imag(), simulation::classify_extra_mode(e, kinds));
+  for (const auto& e : id.extra) std::printf("%13.5E %13.5E  %s\n", e.real(), e.imag(), studies::classify_extra_mode(e, kinds));
   return kExitOk;
 }
 

@@ -180,7 +180,7 @@ int run_simulate(int argc, char** argv) {
 
   simulation::RunSummary sum = summarizer.finish(res);
   studies::add_linearity(sum, sc, params, kept, res.completed);
-  simulation::add_spectral_pointing(sum, sc, params);  // the linear model's pointing by the spectral sum
+  studies::add_spectral_pointing(sum, sc, params);  // the linear model's pointing by the spectral sum
   const std::string json_path = dir + "/summary.json";
   {
     std::ostringstream js;

@@ -10,45 +10,45 @@
 #include "model/units.hpp"
 #include "studies/linearize.hpp"
 
-namespace antservo::simulation {
+namespace antservo::studies {
 
 namespace {
 
 struct Case {
   std::string assumption, setting;
-  Scenario scenario;
+  simulation::Scenario scenario;
 };
 
-std::vector<Case> cases(const Scenario& base) {
+std::vector<Case> cases(const simulation::Scenario& base) {
   std::vector<Case> c;
   c.push_back({"as given", "-", base});
   auto with = [&](const std::string& key, const std::string& setting, auto change) {
-    Scenario s = base;
+    simulation::Scenario s = base;
     change(s);
     c.push_back({key, setting, s});
   };
   const auto& o = base.machine;
   with("machine.orifice", o.linearized_orifice ? "sqrt" : "linearized",
-       [](Scenario& s) { s.machine.linearized_orifice = !s.machine.linearized_orifice; });
-  with("machine.leakage", o.leakage ? "false" : "true", [](Scenario& s) { s.machine.leakage = !s.machine.leakage; });
+       [](simulation::Scenario& s) { s.machine.linearized_orifice = !s.machine.linearized_orifice; });
+  with("machine.leakage", o.leakage ? "false" : "true", [](simulation::Scenario& s) { s.machine.leakage = !s.machine.leakage; });
   with("machine.housing_acceleration", o.housing_acceleration ? "false" : "true",
-       [](Scenario& s) { s.machine.housing_acceleration = !s.machine.housing_acceleration; });
+       [](simulation::Scenario& s) { s.machine.housing_acceleration = !s.machine.housing_acceleration; });
   with("machine.valve_bandwidth_hz", o.valve_bandwidth_hz > 0.0 ? "0 (ideal valve)" : "50 (the report's figure)",
-       [](Scenario& s) { s.machine.valve_bandwidth_hz = s.machine.valve_bandwidth_hz > 0.0 ? 0.0 : 50.0; });
+       [](simulation::Scenario& s) { s.machine.valve_bandwidth_hz = s.machine.valve_bandwidth_hz > 0.0 ? 0.0 : 50.0; });
   const double zeta = linear::lump(base.model, base.lump).damping;
   with("damping", zeta > 0.0 ? "0" : "0.003 (the report's best estimate)",
-       [zeta](Scenario& s) { s.lump.damping = zeta > 0.0 ? 0.0 : 0.003; });
+       [zeta](simulation::Scenario& s) { s.lump.damping = zeta > 0.0 ? 0.0 : 0.003; });
   with("machine.contact_damping_ratio", o.contact_damping_ratio > 0.0 ? "0" : "0.02",
-       [](Scenario& s) { s.machine.contact_damping_ratio = s.machine.contact_damping_ratio > 0.0 ? 0.0 : 0.02; });
+       [](simulation::Scenario& s) { s.machine.contact_damping_ratio = s.machine.contact_damping_ratio > 0.0 ? 0.0 : 0.02; });
   using CtModel = multibody::MachineOptions::CountertorqueModel;
   const bool preloaded = o.countertorque_pressure > 0.0;
   if (o.backlash) {
-    with("machine.backlash", "false", [](Scenario& s) { s.machine.backlash = false; });
+    with("machine.backlash", "false", [](simulation::Scenario& s) { s.machine.backlash = false; });
   } else {
     // Without a preload the case adds one, as an ideal torque so that the row measures
     // the backlash alone.
     with("machine.backlash", preloaded ? "true, 0.02 rad clearance" : "true, 0.02 rad clearance, 1000 psi ideal countertorque on V/4",
-         [preloaded](Scenario& s) {
+         [preloaded](simulation::Scenario& s) {
            s.machine.backlash = true;
            s.machine.clearance = 0.02;
            if (!preloaded) {
@@ -61,11 +61,11 @@ std::vector<Case> cases(const Scenario& base) {
   // pressure, and the countertorque circuit adds its regulator's stiffness and
   // damping on each reducer (the valves, closed at an operating point, move nothing).
   with("machine.friction", o.friction ? "false" : "true (the default motor and bearing friction)",
-       [](Scenario& s) { s.machine.friction = !s.machine.friction; });
+       [](simulation::Scenario& s) { s.machine.friction = !s.machine.friction; });
   with("drive.air_fraction", base.drive.air_fraction > 0.0 ? "0" : "0.005",
-       [](Scenario& s) { s.drive.air_fraction = s.drive.air_fraction > 0.0 ? 0.0 : 0.005; });
+       [](simulation::Scenario& s) { s.drive.air_fraction = s.drive.air_fraction > 0.0 ? 0.0 : 0.005; });
   if (preloaded && !o.torque_bias)
-    with("machine.countertorque_model", o.countertorque_model == CtModel::Hydraulic ? "ideal" : "hydraulic", [](Scenario& s) {
+    with("machine.countertorque_model", o.countertorque_model == CtModel::Hydraulic ? "ideal" : "hydraulic", [](simulation::Scenario& s) {
       s.machine.countertorque_model = s.machine.countertorque_model == CtModel::Hydraulic ? CtModel::Ideal : CtModel::Hydraulic;
     });
   return c;
@@ -73,20 +73,20 @@ std::vector<Case> cases(const Scenario& base) {
 
 }  // namespace
 
-std::vector<AssumptionResult> assumption_study(const Scenario& scenario, const std::vector<double>& omega) {
+std::vector<AssumptionResult> assumption_study(const simulation::Scenario& scenario, const std::vector<double>& omega) {
   // The reference: the analytic loop of the scenario as given (closed by its position
   // loop for a position command).
-  const linear::StateSpace reference = analytic_reference(machine_parameters(scenario), scenario.position_command);
+  const linear::StateSpace reference = analytic_reference(simulation::machine_parameters(scenario), scenario.position_command);
   const auto analytic = analysis::poles(reference.F);
   std::vector<AssumptionResult> out;
   for (const Case& c : cases(scenario)) {
     AssumptionResult r;
     r.assumption = c.assumption;
     r.setting = c.setting;
-    const multibody::AxisMachine machine(machine_parameters(c.scenario), c.scenario.inputs());
-    SimulationOptions so = c.scenario.simulation;
-    so.integrator = Integrator::Cvode;
-    const SimulationResult run = simulate(machine, so, [](const multibody::MachineSample&) {});
+    const multibody::AxisMachine machine(simulation::machine_parameters(c.scenario), c.scenario.inputs());
+    simulation::SimulationOptions so = c.scenario.simulation;
+    so.integrator = simulation::Integrator::Cvode;
+    const simulation::SimulationResult run = simulation::simulate(machine, so, [](const multibody::MachineSample&) {});
     r.completed = run.completed;
     r.stop_reason = run.stop_reason;
     if (run.completed) {
@@ -144,11 +144,11 @@ std::vector<AssumptionResult> assumption_ladder(const std::string& scenario_path
                                                 const std::string& key, const std::vector<double>& values,
                                                 const std::vector<double>& omega) {
   std::vector<AssumptionResult> out;
-  if (key.empty() || values.empty()) return assumption_study(load_scenario(scenario_path, overrides), omega);
+  if (key.empty() || values.empty()) return assumption_study(simulation::load_scenario(scenario_path, overrides), omega);
   for (double v : values) {
     std::vector<input::Override> o = overrides;
     o.push_back({key, report::JsonWriter::number(v)});
-    for (AssumptionResult r : assumption_study(load_scenario(scenario_path, o), omega)) {
+    for (AssumptionResult r : assumption_study(simulation::load_scenario(scenario_path, o), omega)) {
       r.operating_key = key;
       r.operating_value = v;
       out.push_back(r);
@@ -157,4 +157,4 @@ std::vector<AssumptionResult> assumption_ladder(const std::string& scenario_path
   return out;
 }
 
-}  // namespace antservo::simulation
+}  // namespace antservo::studies

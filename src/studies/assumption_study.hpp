@@ -12,7 +12,7 @@
 
 #include "simulation/scenario.hpp"
 
-namespace antservo::simulation {
+namespace antservo::studies {
 
 struct AssumptionResult {
   std::string assumption;  ///< "as given", or the scenario key switched (e.g. "machine.leakage")
@@ -60,7 +60,7 @@ struct AssumptionResult {
 /// clearance; preloaded by the scenario's countertorque, or by 1000 psi on
 /// 1.7e-6 m^3/rad when it has none). A position-command scenario is set against the
 /// analytic loop closed by its position loop (analytic_reference).
-std::vector<AssumptionResult> assumption_study(const Scenario& scenario, const std::vector<double>& omega);
+std::vector<AssumptionResult> assumption_study(const simulation::Scenario& scenario, const std::vector<double>& omega);
 
 /// The study at a ladder of operating points: the scenario file loaded with
 /// `key` = each value (e.g. command.value over constant rates from sidereal to the
@@ -69,4 +69,4 @@ std::vector<AssumptionResult> assumption_ladder(const std::string& scenario_path
                                                 const std::string& key, const std::vector<double>& values,
                                                 const std::vector<double>& omega);
 
-}  // namespace antservo::simulation
+}  // namespace antservo::studies

@@ -122,7 +122,7 @@ LinearModel reference_model(const multibody::MachineParameters& params, const mu
     so.integrator = simulation::Integrator::Cvode;
     so.inputs = nullptr;
     const std::vector<double> y0 = simulation::initial_state_vector(lm, so);
-    const simulation::MachineLinearization lin = simulation::linearize_machine(lm, 0.0, y0);
+    const studies::MachineLinearization lin = studies::linearize_machine(lm, 0.0, y0);
     if (!wind && lin.position_input != pos)
       throw std::invalid_argument(std::string("the machine's command is a ") + (lin.position_input ? "position" : "rate") + " command, not the " + input + "'s");
     m.F = lin.A;
@@ -132,7 +132,7 @@ LinearModel reference_model(const multibody::MachineParameters& params, const mu
     return m;
   }
   if (wind) throw std::invalid_argument("the report's model has no wind input");
-  const linear::StateSpace ss = simulation::analytic_reference(params, pos);
+  const linear::StateSpace ss = studies::analytic_reference(params, pos);
   m.F = ss.F;
   m.G = ss.G;
   m.H.resize(3, ss.states());
@@ -425,7 +425,7 @@ EnvelopeResult run_envelope(const EnvelopeSpec& spec, const std::string& dir, in
     multibody::MachineParameters params = simulation::machine_parameters(sc);
     params.options.friction = false;  // a steady slew's linearization: no stuck joint
     const double N = params.gear_ratio, deg = 3.14159265358979323846 / 180.0;
-    const linear::StateSpace ref = simulation::analytic_reference(params, false);
+    const linear::StateSpace ref = studies::analytic_reference(params, false);
     const auto analytic = analysis::poles(ref.F);
     std::size_t dom = analytic.size();
     for (std::size_t i = 0; i < analytic.size(); ++i) {
@@ -449,8 +449,8 @@ EnvelopeResult run_envelope(const EnvelopeSpec& spec, const std::string& dir, in
           so.output_interval = 1.0;
           const simulation::SimulationResult run = simulation::simulate(m, so, [](const multibody::MachineSample&) {});
           if (run.completed) {
-            const simulation::MachineLinearization lin = simulation::linearize_machine(m, run.end_time, run.final_y);
-            const simulation::ModeIdentification id = simulation::identify_modes(lin.eigenvalues, analytic);
+            const studies::MachineLinearization lin = studies::linearize_machine(m, run.end_time, run.final_y);
+            const studies::ModeIdentification id = studies::identify_modes(lin.eigenvalues, analytic);
             op.dominant_pole = id.matched_machine[dom];
             op.analytic_dominant_pole = analytic[dom];
           }

@@ -10,7 +10,7 @@
 #include "analysis/poles_zeros.hpp"
 #include "linear/rate_loop_model.hpp"
 
-namespace antservo::simulation {
+namespace antservo::studies {
 
 MachineLinearization linearize_machine(const multibody::AxisMachine& machine, double t, std::vector<double> y) {
   SimTK::State s = machine.initial_state();
@@ -261,4 +261,4 @@ ModeIdentification identify_modes(const std::vector<std::complex<double>>& machi
   return id;
 }
 
-}  // namespace antservo::simulation
+}  // namespace antservo::studies

@@ -19,7 +19,7 @@
 #include "linear/state_space.hpp"
 #include "multibody/axis_machine.hpp"
 
-namespace antservo::simulation {
+namespace antservo::studies {
 
 struct MachineLinearization {
   Eigen::MatrixXd A;  ///< df/dy at the operating point
@@ -38,7 +38,7 @@ struct MachineLinearization {
 };
 
 /// Jacobian at the state y (q, u, z) and time t, with the input and output matrices;
-/// `y` from SimulationResult::final_y or the machine's initial state when empty.
+/// `y` from simulation::SimulationResult::final_y or the machine's initial state when empty.
 MachineLinearization linearize_machine(const multibody::AxisMachine& machine, double t, std::vector<double> y = {});
 
 /// The machine's frequency responses from the rate command to the tachometer,
@@ -103,4 +103,4 @@ const char* classify_extra_mode(const std::complex<double>& eigenvalue, const Ex
 ModeIdentification identify_modes(const std::vector<std::complex<double>>& machine,
                                   const std::vector<std::complex<double>>& analytic);
 
-}  // namespace antservo::simulation
+}  // namespace antservo::studies

@@ -9,7 +9,7 @@
 #include "model/units.hpp"
 #include "studies/linearize.hpp"
 
-namespace antservo::simulation {
+namespace antservo::studies {
 
 SpectralPointing spectral_pointing(const multibody::AxisMachine& machine, const wind::GustSpec& gust, const wind::GustSeries& series) {
   const MachineLinearization L = linearize_machine(machine, 0.0, {});
@@ -57,8 +57,8 @@ SpectralPointing spectral_pointing(const multibody::AxisMachine& machine, const 
   return out;
 }
 
-void add_spectral_pointing(RunSummary& summary, const Scenario& sc, const multibody::MachineParameters& params) {
-  if (sc.wind.kind != Profile::Kind::Gust) return;
+void add_spectral_pointing(simulation::RunSummary& summary, const simulation::Scenario& sc, const multibody::MachineParameters& params) {
+  if (sc.wind.kind != simulation::Profile::Kind::Gust) return;
   multibody::MachineParameters lp = params;
   lp.options.friction = false;
   const multibody::AxisMachine linear_machine(lp, sc.inputs());
@@ -67,4 +67,4 @@ void add_spectral_pointing(RunSummary& summary, const Scenario& sc, const multib
   summary.pointing_rf_rms_linear_mdeg = sp.rf_rms_mdeg;
 }
 
-}  // namespace antservo::simulation
+}  // namespace antservo::studies

@@ -18,7 +18,7 @@
 #include "simulation/scenario.hpp"
 #include "wind/gust.hpp"
 
-namespace antservo::simulation {
+namespace antservo::studies {
 
 struct SpectralPointing {
   double encoder_rms_mdeg = 0.0, rf_rms_mdeg = 0.0;        ///< at the axis, mean included
@@ -34,6 +34,6 @@ SpectralPointing spectral_pointing(const multibody::AxisMachine& machine, const 
 /// For a gust scenario, the summary's spectral rms (pointing.*_rms_linear_mdeg) from a
 /// friction-free copy of the machine (at rest a stuck joint would hold its angle at
 /// zero); nothing for other winds.
-void add_spectral_pointing(RunSummary& summary, const Scenario& sc, const multibody::MachineParameters& params);
+void add_spectral_pointing(simulation::RunSummary& summary, const simulation::Scenario& sc, const multibody::MachineParameters& params);
 
-}  // namespace antservo::simulation
+}  // namespace antservo::studies

@@ -506,7 +506,7 @@ std::string run_values(const StudySpec& spec, const std::string& label, const st
     });
     simulation::RunSummary sum = summarizer.finish(res);
     add_linearity(sum, sc, params, kept, res.completed);
-    simulation::add_spectral_pointing(sum, sc, params);
+    studies::add_spectral_pointing(sum, sc, params);
     *completed = sum.completed;
     *interrupted = !sum.completed && stop && stop->load();
     row.push_back(sum.completed ? "1" : "0");

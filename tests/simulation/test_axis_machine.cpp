@@ -422,7 +422,7 @@ TEST(AxisMachine, TorqueBiasProfileKeepsTheMeshesPreloadedUnderLoad) {
 namespace {
 /// 2 max over the analytic poles of |p_machine - p| / |Re p| (first-order change of a
 /// resonance peak under a pole error; factor 2 for the second order), plus rounding.
-double resonance_bound(const simulation::ModeIdentification& id, const std::vector<std::complex<double>>& analytic) {
+double resonance_bound(const studies::ModeIdentification& id, const std::vector<std::complex<double>>& analytic) {
   double b = 0.0;
   for (std::size_t i = 0; i < analytic.size(); ++i)
     if (std::abs(analytic[i].real()) > 1e-9)
@@ -431,19 +431,19 @@ double resonance_bound(const simulation::ModeIdentification& id, const std::vect
 }
 
 /// The machine linearized after 20 s of the given inputs.
-simulation::MachineLinearization linearized_after(const multibody::MachineParameters& params, multibody::MachineInputs in) {
+studies::MachineLinearization linearized_after(const multibody::MachineParameters& params, multibody::MachineInputs in) {
   const multibody::AxisMachine machine(params, std::move(in));
   simulation::SimulationOptions so;
   so.duration = 20.0;
   so.output_interval = 0.1;
   const auto res = simulation::simulate(machine, so, [](const multibody::MachineSample&) {});
   EXPECT_TRUE(res.completed) << res.stop_reason;
-  return simulation::linearize_machine(machine, res.end_time, res.final_y);
+  return studies::linearize_machine(machine, res.end_time, res.final_y);
 }
 /// ... of a steady slow slew (0.5 motor rad/s), computed once per test binary for
 /// each axis and option set (several tests read the same linearization).
-simulation::MachineLinearization linearized_in_slow_slew(const multibody::MachineParameters& params) {
-  static std::map<std::string, simulation::MachineLinearization> cache;
+studies::MachineLinearization linearized_in_slow_slew(const multibody::MachineParameters& params) {
+  static std::map<std::string, studies::MachineLinearization> cache;
   const auto& o = params.options;
   const std::string key = params.axis.name + "/" + std::to_string(o.linearized_orifice) + std::to_string(o.backlash) +
                           std::to_string(o.leakage) + std::to_string(o.housing_acceleration) + std::to_string(o.contact_damping_ratio);
@@ -460,7 +460,7 @@ TEST(AxisMachine, LinearizationReproducesTheAnalyticPolesAndNamesTheExtraModes) 
     const auto params = report_machine(name, o);
     const auto lin = linearized_in_slow_slew(params);
     const auto analytic = analysis::poles(linear::build_closed_loop(params.axis).F);
-    const auto id = simulation::identify_modes(lin.eigenvalues, analytic);
+    const auto id = studies::identify_modes(lin.eigenvalues, analytic);
     ASSERT_EQ(id.matched_machine.size(), analytic.size());
     // The wind input (offset on one machine, multibody::InputOffsets): a torque on the
     // bullgear alone, whose pin has inertia J_B (M is diagonal: pins to ground), so
@@ -502,14 +502,14 @@ TEST(AxisMachine, LinearizationReproducesTheAnalyticPolesAndNamesTheExtraModes) 
     // At a lightly damped resonance p a pole error dp changes the response by about
     // |dp| / |Re p| of its peak: the bound the responses must meet, from the poles.
     const double bound = resonance_bound(id, analytic);
-    const auto fr = simulation::compare_frequency_response(lin, params.axis, analysis::log_space(0.1, 300.0, 300));
+    const auto fr = studies::compare_frequency_response(lin, params.axis, analysis::log_space(0.1, 300.0, 300));
     for (int k = 0; k < 3; ++k)
       EXPECT_LT(fr.worst_relative_difference[static_cast<std::size_t>(k)], bound)
           << name << " " << linear::to_string(static_cast<linear::Output>(k));
     EXPECT_LT(bound, 1e-4) << name;
     // Near DC: the rate loop is type 0, so the steady rate falls short of the command
     // by 1/(1 + L0), the same in the machine as in the analytic loop.
-    const auto dc = simulation::compare_frequency_response(lin, params.axis, {1e-4});
+    const auto dc = studies::compare_frequency_response(lin, params.axis, {1e-4});
     for (int k = 0; k < 3; ++k)
       EXPECT_NEAR(std::abs(dc.machine[static_cast<std::size_t>(k)][0]), std::abs(dc.analytic[static_cast<std::size_t>(k)][0]), 1e-6)
           << name << " output " << k;
@@ -530,18 +530,18 @@ TEST(AxisMachine, PositionLoopLinearizationIsTheRateLoopClosedOnItsSensor) {
     in.position_rate = [w](double) { return w; };
     const auto lin = linearized_after(params, in);
     ASSERT_TRUE(lin.position_input);
-    const linear::StateSpace ref = simulation::analytic_reference(params, true);
+    const linear::StateSpace ref = studies::analytic_reference(params, true);
     EXPECT_EQ(ref.states(), linear::build_closed_loop(params.axis).states() + 1);
     const auto analytic = analysis::poles(ref.F);
-    const auto id = simulation::identify_modes(lin.eigenvalues, analytic);
+    const auto id = studies::identify_modes(lin.eigenvalues, analytic);
     // measured worst 3.9e-10 for either sensor (1.4e-7 and 4.5e-8 before linearize
     // balanced A by the state sizes)
     for (std::size_t i = 0; i < analytic.size(); ++i) EXPECT_LT(id.relative_error[i], 4e-9) << analytic[i];
-    const auto fr = simulation::compare_frequency_response(lin, ref, analysis::log_space(0.1, 300.0, 300));
+    const auto fr = studies::compare_frequency_response(lin, ref, analysis::log_space(0.1, 300.0, 300));
     const double bound = resonance_bound(id, analytic);
     for (int k = 0; k < 3; ++k) EXPECT_LT(fr.worst_relative_difference[static_cast<std::size_t>(k)], bound) << k;
     // at low frequency the loop follows the position command: the encoder rate is s times it
-    const auto dc = simulation::compare_frequency_response(lin, ref, {1e-3});
+    const auto dc = studies::compare_frequency_response(lin, ref, {1e-3});
     EXPECT_NEAR(std::abs(dc.machine[1][0]) / 1e-3, 1.0, 1e-2);
   }
 }
@@ -564,13 +564,13 @@ TEST(AxisMachine, PiPositionLoopLinearizationIsTheRateLoopClosedByThePiControlle
     in.position_rate = [w](double) { return w; };
     const auto lin = linearized_after(params, in);
     ASSERT_TRUE(lin.position_input);
-    const linear::StateSpace ref = simulation::analytic_reference(params, true);
+    const linear::StateSpace ref = studies::analytic_reference(params, true);
     EXPECT_EQ(ref.states(), linear::build_closed_loop(params.axis).states() + 2);
     const auto analytic = analysis::poles(ref.F);
-    const auto id = simulation::identify_modes(lin.eigenvalues, analytic);
+    const auto id = studies::identify_modes(lin.eigenvalues, analytic);
     // measured worst 3.9e-10 (encoder) and 9.7e-10 (autocollimator); the issue asks 1e-8
     for (std::size_t i = 0; i < analytic.size(); ++i) EXPECT_LT(id.relative_error[i], 1e-8) << analytic[i];
-    const auto fr = simulation::compare_frequency_response(lin, ref, analysis::log_space(0.1, 300.0, 300));
+    const auto fr = studies::compare_frequency_response(lin, ref, analysis::log_space(0.1, 300.0, 300));
     const double bound = resonance_bound(id, analytic);
     for (int k = 0; k < 3; ++k) EXPECT_LT(fr.worst_relative_difference[static_cast<std::size_t>(k)], bound) << k;
   }
@@ -586,9 +586,9 @@ TEST(AxisMachine, FrequencyResponseComparisonSeesAnAssumptionSwitchedOff) {
     o.leakage = leakage;
     const auto params = report_machine("dsn70m-elevation", o);
     const auto lin = linearized_in_slow_slew(params);
-    const auto fr = simulation::compare_frequency_response(lin, params.axis, analysis::log_space(0.1, 300.0, 300));
+    const auto fr = studies::compare_frequency_response(lin, params.axis, analysis::log_space(0.1, 300.0, 300));
     const auto analytic = analysis::poles(linear::build_closed_loop(params.axis).F);
-    return std::make_pair(fr.worst_relative_difference[0], resonance_bound(simulation::identify_modes(lin.eigenvalues, analytic), analytic));
+    return std::make_pair(fr.worst_relative_difference[0], resonance_bound(studies::identify_modes(lin.eigenvalues, analytic), analytic));
   };
   const auto [on, on_bound] = worst_with(true);
   const double off = worst_with(false).first;
@@ -600,9 +600,9 @@ TEST(AxisMachine, FrequencyResponseComparisonSeesAnAssumptionSwitchedOff) {
   multibody::MachineInputs in;
   in.position_command = [](double) { return 0.0; };
   const multibody::AxisMachine machine(params, in);
-  const auto lin = simulation::linearize_machine(machine, 0.0);
+  const auto lin = studies::linearize_machine(machine, 0.0);
   EXPECT_TRUE(lin.position_input);
-  EXPECT_THROW(simulation::compare_frequency_response(lin, params.axis, {1.0}), std::invalid_argument);
+  EXPECT_THROW(studies::compare_frequency_response(lin, params.axis, {1.0}), std::invalid_argument);
 }
 
 TEST(AxisMachine, ControlMotorMeshOpensWhenTheDriveReversesAndEnergyBalances) {
@@ -644,9 +644,9 @@ TEST(AxisMachine, HousingMotionTermMovesThePolesByOrderJmOverNrJHousing) {
       o.housing_acceleration = housing;
       const auto params = report_machine(name, o);
       const multibody::AxisMachine machine(params, {});
-      const auto lin = simulation::linearize_machine(machine, 0.0);
+      const auto lin = studies::linearize_machine(machine, 0.0);
       const auto analytic = analysis::poles(linear::build_closed_loop(params.axis).F);
-      return std::make_pair(simulation::identify_modes(lin.eigenvalues, analytic), params);
+      return std::make_pair(studies::identify_modes(lin.eigenvalues, analytic), params);
     };
     const auto [off, params] = poles_with(false);
     const auto on = poles_with(true).first;
@@ -774,9 +774,9 @@ TEST(AxisMachine, HuntCrossleyContactClosesTheEnergyBalanceAndLinearizesLikeTheL
   multibody::MachineInputs slow;
   slow.rate_command = [](double) { return 0.5; };
   const auto b = linearized_after(multibody::machine_parameters(model::load_model("dsn70m-elevation"), {}, hydraulics::DriveDesign::report(), hc_o), slow);
-  auto eig_diff = [](const simulation::MachineLinearization& x, const simulation::MachineLinearization& y) {
+  auto eig_diff = [](const studies::MachineLinearization& x, const studies::MachineLinearization& y) {
     double w = 0.0;
-    for (double e : simulation::identify_modes(x.eigenvalues, y.eigenvalues).relative_error) w = std::max(w, e);
+    for (double e : studies::identify_modes(x.eigenvalues, y.eigenvalues).relative_error) w = std::max(w, e);
     return w;
   };
   // In the slow slew each mesh's load share moves its overtravel off the preload's,
@@ -785,5 +785,5 @@ TEST(AxisMachine, HuntCrossleyContactClosesTheEnergyBalanceAndLinearizesLikeTheL
   // At the preloaded rest the overtravel is the preload's: the same to rounding (measured below 1e-12).
   const multibody::AxisMachine rest_lin(multibody::machine_parameters(model::load_model("dsn70m-elevation"), {}, hydraulics::DriveDesign::report(), lin_o), {});
   const multibody::AxisMachine rest_hc(multibody::machine_parameters(model::load_model("dsn70m-elevation"), {}, hydraulics::DriveDesign::report(), hc_o), {});
-  EXPECT_LT(eig_diff(simulation::linearize_machine(rest_hc, 0.0), simulation::linearize_machine(rest_lin, 0.0)), 1e-11);
+  EXPECT_LT(eig_diff(studies::linearize_machine(rest_hc, 0.0), studies::linearize_machine(rest_lin, 0.0)), 1e-11);
 }

@@ -104,15 +104,15 @@ TEST(PiPositionLoop, TypeTwoAtConstantRate) {
 namespace {
 /// The overshoot (mdeg at the axis) the linear loop predicts after a rate-limited
 /// approach: the analytic rate loop closed by the PI controller
-/// (simulation::analytic_reference), entered where the limit lets go. The axis
+/// (studies::analytic_reference), entered where the limit lets go. The axis
 /// arrives at the saturated rate R (the rate loop in its steady state for R), the
 /// integrator clean (x_I = 0, as anti-windup keeps it), so the loop output kp e + x_I
 /// equals the rate command r that holds R: e1 = r/kp. Propagated exactly (matrix
 /// exponential) with the command at rest; the overshoot is the largest excursion of
 /// the sensor angle past the command.
 double predicted_overshoot_mdeg(const multibody::MachineParameters& params, double R) {
-  const linear::StateSpace rate = simulation::analytic_reference(params, false);
-  const linear::StateSpace pi = simulation::analytic_reference(params, true);
+  const linear::StateSpace rate = studies::analytic_reference(params, false);
+  const linear::StateSpace pi = studies::analytic_reference(params, true);
   const Eigen::Index n = rate.states();
   const Eigen::VectorXd x_unit = -rate.F.fullPivLu().solve(rate.G);  // steady state per unit rate command
   const double per_unit = rate.h(linear::Output::Encoder).dot(x_unit);

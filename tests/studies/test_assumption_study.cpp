@@ -20,14 +20,14 @@ using namespace antservo;
 TEST(AssumptionStudy, EachSwitchMovesThePolesByWhatItsPhysicsSays) {
   const simulation::Scenario sc =
       simulation::load_scenario(std::string(ANTSERVO_SOURCE_DIR) + "/config/scenarios/linearize-70m-elevation-slow-slew.yaml");
-  const auto results = simulation::assumption_study(sc, analysis::log_space(0.1, 300.0, 200));
-  std::map<std::string, simulation::AssumptionResult> by;
+  const auto results = studies::assumption_study(sc, analysis::log_space(0.1, 300.0, 200));
+  std::map<std::string, studies::AssumptionResult> by;
   for (const auto& r : results) {
     ASSERT_TRUE(r.completed) << r.assumption << ": " << r.stop_reason;
     by[r.assumption] = r;
   }
   ASSERT_EQ(by.size(), 10u);
-  auto worst_response = [](const simulation::AssumptionResult& r) {
+  auto worst_response = [](const studies::AssumptionResult& r) {
     return std::max({r.response_difference[0], r.response_difference[1], r.response_difference[2]});
   };
   // As given: the report's model (poles to the finite-difference accuracy).
@@ -78,7 +78,7 @@ TEST(AssumptionStudy, APositionScenarioIsSetAgainstTheClosedPositionLoop) {
                          "duration: 20\noutput_interval: 0.1\n";
   const simulation::Scenario sc = simulation::load_scenario(path);
   ASSERT_TRUE(sc.position_command);
-  const auto results = simulation::assumption_study(sc, analysis::log_space(0.1, 300.0, 200));
+  const auto results = studies::assumption_study(sc, analysis::log_space(0.1, 300.0, 200));
   ASSERT_FALSE(results.empty());
   EXPECT_EQ(results.front().assumption, "as given");
   EXPECT_LT(results.front().largest_pole_shift, 1e-6);
@@ -95,9 +95,9 @@ TEST(AssumptionStudy, AtALadderOfRatesTheOrificeDepartsAndTheValveLagDestabilize
   // drives the undamped gear mode at 184 rad/s unstable: measured real part
   // +0.0127 1/s against the analytic -0.034 (the mode the report's model damps by
   // the valve alone; contact damping 0.02 gives it back, -0.0091).
-  const auto rows = simulation::assumption_ladder(std::string(ANTSERVO_SOURCE_DIR) + "/config/scenarios/linearize-70m-elevation-slow-slew.yaml",
+  const auto rows = studies::assumption_ladder(std::string(ANTSERVO_SOURCE_DIR) + "/config/scenarios/linearize-70m-elevation-slow-slew.yaml",
                                                   {}, "command.value", {0.004, 0.2}, analysis::log_space(0.1, 300.0, 100));
-  std::map<std::pair<double, std::string>, simulation::AssumptionResult> by;
+  std::map<std::pair<double, std::string>, studies::AssumptionResult> by;
   for (const auto& r : rows) {
     ASSERT_TRUE(r.completed) << r.assumption;
     EXPECT_EQ(r.operating_key, "command.value");
@@ -129,7 +129,7 @@ TEST(AssumptionStudy, TheResponseMetricIsDefinedAtAnUndampedResonance) {
     B << 0.0, w * w;
     return std::make_pair(A, B);
   };
-  simulation::MachineLinearization lin;
+  studies::MachineLinearization lin;
   std::tie(lin.A, lin.B) = oscillator(10.0, 0.0);
   lin.C = Eigen::MatrixXd(3, 2);
   lin.C << 1.0, 0.0, 1.0, 0.0, 0.0, 1.0;
@@ -144,7 +144,7 @@ TEST(AssumptionStudy, TheResponseMetricIsDefinedAtAnUndampedResonance) {
   // response dominates near 10 rad/s, on either grid; the damped peak to 1e-10.
   std::vector<double> diff;
   for (int n : {200, 2000}) {
-    const auto c = simulation::compare_frequency_response(lin, ref, analysis::log_space(0.1, 300.0, n));
+    const auto c = studies::compare_frequency_response(lin, ref, analysis::log_space(0.1, 300.0, n));
     for (int k = 0; k < 3; ++k) {
       EXPECT_TRUE(c.machine_peak[k].undamped) << n << " " << k;
       EXPECT_NEAR(c.machine_peak[k].frequency_rad_s, 10.0, 1e-12);

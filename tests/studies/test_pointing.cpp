@@ -45,7 +45,7 @@ TEST(Pointing, SimulatedRmsUnderAGustMatchesTheSpectralSum) {
     });
     ASSERT_TRUE(res.completed) << res.stop_reason;
     const simulation::RunSummary r = summary.finish(res);
-    const simulation::SpectralPointing sp = simulation::spectral_pointing(machine, sc.wind.gust, sc.wind.gust_series);
+    const studies::SpectralPointing sp = studies::spectral_pointing(machine, sc.wind.gust, sc.wind.gust_series);
     // measured: encoder 0.06664 mdeg simulated against 0.06673 (mean 0.0252, sigma
     // 0.0618; 1.4e-3 apart), RF axis 1.15208 against 1.15216 (7e-5 apart), from 204
     // components. The issue asks 5 %.
