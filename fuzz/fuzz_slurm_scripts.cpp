@@ -14,7 +14,7 @@
 #include "cli/slurm_scripts.hpp"
 #include "fuzz_common.hpp"
 #include "io/text.hpp"
-#include "model/yaml_util.hpp"
+#include "input/yaml_util.hpp"
 
 namespace {
 /// The script with each quoted span as "Q" (shell quoting: no escape inside '...').

@@ -10,7 +10,7 @@
 
 #include "fuzz_common.hpp"
 #include "io/text.hpp"
-#include "model/yaml_util.hpp"
+#include "input/yaml_util.hpp"
 #include "report/json_reader.hpp"
 #include "studies/study.hpp"
 

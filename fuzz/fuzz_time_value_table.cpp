@@ -10,7 +10,7 @@
 #include "fuzz_common.hpp"
 #include "io/input_file.hpp"
 #include "io/text.hpp"
-#include "model/yaml_util.hpp"
+#include "input/yaml_util.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace antservo;

@@ -12,7 +12,7 @@ add_library(antservo_linear STATIC
   model/units.cpp
   model/axis_model.cpp
   model/model_loader.cpp
-  model/yaml_util.cpp
+  input/yaml_util.cpp
   model/validation.cpp
   io/text.cpp
   io/sha256.cpp

@@ -6,7 +6,7 @@
 #include "linear/lumped_axis.hpp"
 #include "linear/rate_loop_model.hpp"
 #include "model/model_loader.hpp"
-#include "model/yaml_util.hpp"
+#include "input/yaml_util.hpp"
 
 namespace antservo::analysis {
 

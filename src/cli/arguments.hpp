@@ -11,7 +11,7 @@
 
 #include "linear/lumped_axis.hpp"
 #include "model/axis_model.hpp"
-#include "model/yaml_util.hpp"
+#include "input/yaml_util.hpp"
 
 namespace antservo::cli {
 

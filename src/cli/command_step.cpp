@@ -15,7 +15,7 @@
 #include "io/output_file.hpp"
 #include "io/text.hpp"
 #include "linear/rate_loop_model.hpp"
-#include "model/yaml_util.hpp"
+#include "input/yaml_util.hpp"
 #include "report/json_writer.hpp"
 #include "report/svg_chart.hpp"
 

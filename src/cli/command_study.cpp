@@ -22,7 +22,7 @@
 #include "cli/slurm_scripts.hpp"
 #include "io/output_file.hpp"
 #include "io/text.hpp"
-#include "model/yaml_util.hpp"
+#include "input/yaml_util.hpp"
 #include "report/json_writer.hpp"
 #include "studies/envelope.hpp"
 #include "studies/study.hpp"

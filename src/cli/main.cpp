@@ -18,7 +18,7 @@
 #include "cli/commands.hpp"
 #include "io/output_file.hpp"
 #include "io/text.hpp"
-#include "model/yaml_util.hpp"
+#include "input/yaml_util.hpp"
 
 namespace {
 

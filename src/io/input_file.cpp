@@ -9,7 +9,7 @@
 #include <cstdlib>
 #include <cstring>
 
-#include "model/yaml_util.hpp"
+#include "input/yaml_util.hpp"
 
 namespace antservo::io {
 

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "model/axis_model.hpp"
-#include "model/yaml_util.hpp"
+#include "input/yaml_util.hpp"
 
 namespace antservo::model {
 

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "model/yaml_util.hpp"
+#include "input/yaml_util.hpp"
 
 namespace antservo::model {
 

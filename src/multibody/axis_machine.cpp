@@ -10,7 +10,7 @@
 #include "hydraulics/countertorque_circuit.hpp"
 #include "hydraulics/drive.hpp"
 #include "hydraulics/fluid_power.hpp"
-#include "model/yaml_util.hpp"
+#include "input/yaml_util.hpp"
 
 namespace antservo::multibody {
 

@@ -18,7 +18,7 @@
 #include "wind/gust.hpp"
 #include "model/axis_model.hpp"
 #include "wind/gust.hpp"
-#include "model/yaml_util.hpp"
+#include "input/yaml_util.hpp"
 #include "wind/gust.hpp"
 #include "multibody/axis_machine.hpp"
 #include "wind/gust.hpp"

@@ -12,7 +12,7 @@
 
 #include "io/output_file.hpp"
 #include "model/units.hpp"
-#include "model/yaml_util.hpp"
+#include "input/yaml_util.hpp"
 #include "simulation/cvode_integrator.hpp"
 
 namespace antservo::simulation {

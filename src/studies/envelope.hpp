@@ -33,7 +33,7 @@
 #include <string>
 #include <vector>
 
-#include "model/yaml_util.hpp"
+#include "input/yaml_util.hpp"
 #include "multibody/axis_machine.hpp"
 #include "simulation/run_summary.hpp"
 #include "simulation/scenario.hpp"

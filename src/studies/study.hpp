@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "model/yaml_util.hpp"
+#include "input/yaml_util.hpp"
 
 namespace antservo::studies {
 

@@ -7,7 +7,7 @@
 #include <cmath>
 
 #include "control/position_loop.hpp"
-#include "model/yaml_util.hpp"
+#include "input/yaml_util.hpp"
 
 namespace antservo {
 namespace {

@@ -14,7 +14,7 @@
 #include "io/input_file.hpp"
 #include "io/output_file.hpp"
 #include "io/text.hpp"
-#include "model/yaml_util.hpp"
+#include "input/yaml_util.hpp"
 #include "report/gnuplot.hpp"
 #include "report/json_reader.hpp"
 #include "report/json_writer.hpp"

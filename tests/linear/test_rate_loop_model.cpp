@@ -2,7 +2,7 @@
 // closed-loop augmentation against the feedback formula built from the open loop.
 #include <gtest/gtest.h>
 
-#include "model/yaml_util.hpp"
+#include "input/yaml_util.hpp"
 
 #include <cmath>
 #include <complex>

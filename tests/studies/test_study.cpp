@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "model/yaml_util.hpp"
+#include "input/yaml_util.hpp"
 #include "studies/study.hpp"
 #include "studies/study_report.hpp"
 

@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "io/output_file.hpp"
-#include "model/yaml_util.hpp"
+#include "input/yaml_util.hpp"
 #include "studies/study.hpp"
 
 using namespace antservo;

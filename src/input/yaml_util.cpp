@@ -1,4 +1,4 @@
-#include "model/yaml_util.hpp"
+#include "input/yaml_util.hpp"
 
 #include <cmath>
 #include <cstdlib>
