@@ -22,6 +22,7 @@ add_executable(antservo_tests
   control/test_rate_loop_controller.cpp
   drivetrain/test_gear_mesh.cpp
   wind/test_gust.cpp
+  support/test_measured.cpp
 )
 target_link_libraries(antservo_tests PRIVATE antservo_linear antservo_physics GTest::gtest)
 target_include_directories(antservo_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -51,6 +52,7 @@ add_executable(antservo_nonlinear_tests
   simulation/test_trim.cpp
 )
 target_link_libraries(antservo_nonlinear_tests PRIVATE antservo_nonlinear GTest::gtest)
+target_include_directories(antservo_nonlinear_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(antservo_nonlinear_tests PRIVATE
   ANTSERVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ANTSERVO_BINARY_DIR="${PROJECT_BINARY_DIR}")
 gtest_discover_tests(antservo_nonlinear_tests DISCOVERY_TIMEOUT 60)

@@ -5,6 +5,7 @@
 #include <Eigen/Dense>
 #include <atomic>
 #include <cmath>
+#include <complex>
 #include <map>
 #include <cstdio>
 #include <tuple>
@@ -15,6 +16,7 @@
 #include "model/model_loader.hpp"
 #include "multibody/axis_machine.hpp"
 #include "studies/linearize.hpp"
+#include "support/measured.hpp"
 #include "simulation/simulate.hpp"
 
 using namespace antservo;
@@ -786,4 +788,33 @@ TEST(AxisMachine, HuntCrossleyContactClosesTheEnergyBalanceAndLinearizesLikeTheL
   const multibody::AxisMachine rest_lin(multibody::machine_parameters(model::load_model("dsn70m-elevation"), {}, hydraulics::DriveDesign::report(), lin_o), {});
   const multibody::AxisMachine rest_hc(multibody::machine_parameters(model::load_model("dsn70m-elevation"), {}, hydraulics::DriveDesign::report(), hc_o), {});
   EXPECT_LT(eig_diff(studies::linearize_machine(rest_hc, 0.0), studies::linearize_machine(rest_lin, 0.0)), 1e-11);
+}
+
+TEST(AxisMachine, ContactDampingRatioIsTheDampingOfTheReducersDifferentialModes) {
+  // Closed form (the review's missing check): the reducers moving against one another
+  // carry no net flow and no bullgear torque, so each such mode is one reducer's
+  // motor-side inertia J_m/4 on its mesh spring K_G/4 with the contact damper
+  // c = zeta 2 sqrt(K_G/4 J_m/4): a second-order mode at
+  //   p = w (-zeta +- j sqrt(1 - zeta^2)),  w = sqrt(K_G / J_m),
+  // three pairs (the four reducers less their common motion). With the ideal
+  // countertorque (the hydraulic circuit couples the two pairs through their lines).
+  for (double zeta : {0.02, 0.1}) {
+    multibody::MachineOptions o = multibody::MachineOptions::report();
+    const auto base = report_machine("dsn70m-elevation", o);
+    o.contact_damping_ratio = zeta;
+    const auto params = multibody::machine_parameters(model::load_model("dsn70m-elevation"), {}, hydraulics::DriveDesign::report(), o);
+    ASSERT_EQ(params.axis.K_G, base.axis.K_G);
+    const auto lin = linearized_in_slow_slew(params);
+    const double w = std::sqrt(params.axis.K_G / params.axis.J_m);
+    const std::complex<double> p(-zeta * w, w * std::sqrt(1.0 - zeta * zeta));
+    int found = 0;
+    double worst = 0.0;
+    for (const auto& e : lin.eigenvalues)
+      if (std::abs(e - p) < 1e-3 * w || std::abs(e - std::conj(p)) < 1e-3 * w) {
+        ++found;
+        worst = std::max(worst, std::min(std::abs(e - p), std::abs(e - std::conj(p))) / w);
+      }
+    EXPECT_EQ(found, 6) << zeta;
+    EXPECT_MEASURED(worst, 1e-12, 1.9e-13) << zeta;  // of w: the linearization's central differences
+  }
 }
