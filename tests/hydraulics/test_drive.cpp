@@ -4,6 +4,7 @@
 // and the mean pressure is a first-order mode at -k_e/C_l about (P_S + P_R)/2.
 #include <gtest/gtest.h>
 
+#include "support/measured.hpp"
 #include "hydraulics/drive.hpp"
 #include "model/model_loader.hpp"
 
@@ -84,19 +85,19 @@ TEST(HydraulicDrive, ReliefAndMakeUpHoldTheLinesAtTheirClosedFormPlateaus) {
   const HydraulicDrive drive(p, p.calibration_rate, {false, false, 0.0});
   const double Pm = drive.mid_pressure(), Vw = p.displacement * w;
   const auto [PA, PB] = plateau(drive, w, Pm, Pm);
-  // measured: 2.9e-10 and 2.3e-12 psi off the closed forms after 4 s
+  // off the closed forms after 4 s, in psi (bound, measured)
   const double atm = 101325.0;  // the lines are absolute, the design's settings gauge
-  EXPECT_NEAR(PB, d.relief_pressure + atm + Vw / d.relief_conductance, 3e-9 * psi);
-  EXPECT_NEAR(PA, d.P_R + atm - d.makeup_cracking_pressure - Vw / d.makeup_conductance, 3e-9 * psi);
+  EXPECT_NEAR_MEASURED(PB / psi, (d.relief_pressure + atm + Vw / d.relief_conductance) / psi, 2.9e-9, 2.9e-10);
+  EXPECT_NEAR_MEASURED(PA / psi, (d.P_R + atm - d.makeup_cracking_pressure - Vw / d.makeup_conductance) / psi, 2.3e-12, 2.3e-13);
   // Cross-port relief alone: the difference settles at its setting plus V w / K_x.
   DriveDesign x = DriveDesign::report();
   x.cross_relief_pressure = 3000 * psi;
   const PhysicalDrive px = calibrate(m.J_m, m.omega_m, m.D_over_C, x);
   const HydraulicDrive cross(px, px.calibration_rate, {false, false, 0.0});
   const auto [QA, QB] = plateau(cross, w, Pm, Pm);
-  // measured: 3.7e-11 and 1.7e-9 psi
-  EXPECT_NEAR(QB - QA, x.cross_relief_pressure + Vw / x.cross_relief_conductance, 3e-9 * psi);
-  EXPECT_NEAR(0.5 * (QA + QB), Pm, 1.5e-8 * psi);  // a closed circuit: the mean level stays
+  // in psi (bound, measured)
+  EXPECT_NEAR_MEASURED((QB - QA) / psi, (x.cross_relief_pressure + Vw / x.cross_relief_conductance) / psi, 3.7e-10, 3.7e-11);
+  EXPECT_NEAR_MEASURED(0.5 * (QA + QB) / psi, Pm / psi, 1.5e-8, 1.7e-9);  // a closed circuit: the mean level stays
 }
 
 TEST(EntrainedAir, MixtureModulusClosedForms) {

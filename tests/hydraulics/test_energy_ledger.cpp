@@ -7,6 +7,7 @@
 #include <cmath>
 #include <functional>
 
+#include "support/measured.hpp"
 #include "hydraulics/countertorque_circuit.hpp"
 #include "hydraulics/drive.hpp"
 #include "model/model_loader.hpp"
@@ -80,7 +81,7 @@ TEST(EntrainedAir, BulkModulusAgainstPublishedValuesAtThreePoints) {
   const double r = 14.7 / 500.0, alpha_0 = 0.01 / (r - 0.01 * r + 0.01);
   air.fraction = alpha_0;
   air.liquid_bulk_modulus = 250000.0 * kPsi;
-  EXPECT_NEAR(effective_bulk_modulus(air, 500.0 * kPsi) / kPsi, 1.0 / (0.99 / 250000.0 + 0.01 / 500.0), 1e-6);  // measured 1e-10 psi
+  EXPECT_NEAR_MEASURED(effective_bulk_modulus(air, 500.0 * kPsi) / kPsi, 1.0 / (0.99 / 250000.0 + 0.01 / 500.0), 1e-9, 1e-10);  // psi
 }
 
 namespace {

@@ -536,9 +536,10 @@ TEST(AxisMachine, PositionLoopLinearizationIsTheRateLoopClosedOnItsSensor) {
     EXPECT_EQ(ref.states(), linear::build_closed_loop(params.axis).states() + 1);
     const auto analytic = analysis::poles(ref.F);
     const auto id = studies::identify_modes(lin.eigenvalues, analytic);
-    // measured worst 3.9e-10 for either sensor (1.4e-7 and 4.5e-8 before linearize
-    // balanced A by the state sizes)
-    for (std::size_t i = 0; i < analytic.size(); ++i) EXPECT_LT(id.relative_error[i], 4e-9) << analytic[i];
+    // worst relative pole error: measured 3.9e-10 (encoder) and 9.7e-10 (autocollimator)
+    double worst = 0.0;
+    for (std::size_t i = 0; i < analytic.size(); ++i) worst = std::max(worst, id.relative_error[i]);
+    EXPECT_MEASURED(worst, 9.7e-9, 9.7e-10);
     const auto fr = studies::compare_frequency_response(lin, ref, analysis::log_space(0.1, 300.0, 300));
     const double bound = resonance_bound(id, analytic);
     for (int k = 0; k < 3; ++k) EXPECT_LT(fr.worst_relative_difference[static_cast<std::size_t>(k)], bound) << k;

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "support/measured.hpp"
 #include "simulation/run_summary.hpp"
 #include "simulation/scenario.hpp"
 #include "studies/linearize.hpp"
@@ -77,7 +78,7 @@ TEST(PiPositionLoop, TypeTwoUnderConstantWind) {
   // measured: P holds -0.022311 mdeg, steady (10 s earlier it read 1e-6 of that
   // more); PI -9.7e-9 mdeg at 80 s (79 s after the step: the integrator's tolerance)
   EXPECT_GT(std::abs(e_p), 0.01);
-  EXPECT_LT(std::abs(e_pi), 1e-7);
+  EXPECT_MEASURED(e_pi, 9.7e-8, 9.7e-9);
   EXPECT_NEAR(encoder_error_mdeg(p, p.samples[p.samples.size() - 100]), e_p, 1e-5 * std::abs(e_p));
 }
 

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "support/measured.hpp"
 #include "model/model_loader.hpp"
 #include "multibody/axis_machine.hpp"
 #include "simulation/simulate.hpp"
@@ -128,9 +129,10 @@ TEST(WindDistribution, StaticDeflectionMatchesTheStiffnessMatrixClosedForm) {
       multibody::MachineSample last;
       const auto res = simulation::simulate(m, so, [&](const multibody::MachineSample& x) { last = x; });
       ASSERT_TRUE(res.completed) << label << ": " << res.stop_reason;
-      // measured: at most 1.6e-10 (encoder) and 2.3e-11 (autocollimator) of the closed form
-      EXPECT_NEAR(last.encoder_angle, cf.encoder, 1e-9 * std::abs(cf.encoder)) << label;
-      EXPECT_NEAR(last.autocollimator_angle, cf.autocollimator, 1e-9 * std::abs(cf.autocollimator)) << label;
+      // relative to the closed form: measured at most 1.2e-11 for either (the three
+      // distributions at rtol 1e-9)
+      EXPECT_MEASURED((last.encoder_angle - cf.encoder) / cf.encoder, 1.2e-10, 1.2e-11) << label;
+      EXPECT_MEASURED((last.autocollimator_angle - cf.autocollimator) / cf.autocollimator, 1.2e-10, 1.2e-11) << label;
       // spread over the structure the wind loads the modal springs: the RF axis moves
       // more than the bullgear when the shares are not all on it
       if (d != WD::Bullgear) EXPECT_GT(std::abs(cf.autocollimator - cf.x[0]), 1e-6 * std::abs(cf.x[0])) << label;

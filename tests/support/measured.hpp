@@ -27,7 +27,7 @@ inline ::testing::AssertionResult measured_check(const char* error_text, const c
     std::printf("[measured] %s = %.3g (stated %.3g, bound %.3g)\n", error_text, error, measured, bound);
   if (!(measured > 0.0) || !std::isfinite(measured))
     return ::testing::AssertionFailure() << measured_text << " = " << measured << ": state a positive measured figure";
-  if (bound > 10.0 * measured)
+  if (bound > 10.0 * measured * (1.0 + 1e-9))  // (10 x exactly passes, whatever the rounding)
     return ::testing::AssertionFailure() << "the bound " << bound_text << " = " << bound << " is " << bound / measured << " x the measured "
                                          << measured_text << " = " << measured << " (the rule: at most 10 x)";
   if (!(std::abs(error) <= bound))
