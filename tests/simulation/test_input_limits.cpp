@@ -197,7 +197,9 @@ TEST(ContractTables, StatesAndRootsAreNamedOncePerEntry) {
     }
     EXPECT_EQ(st.front().name, "q bullgear");
     // Y = (q, u, z): the first Z state, P_A, follows the q and u entries of every pin.
-    const std::size_t pins = (st.size() - 27) / 2;  // 27 Z states
+    std::size_t pins = 0;  // one q entry per pin, from the table itself
+    for (const auto& e : st) pins += e.name.rfind("q ", 0) == 0 ? 1 : 0;
+    ASSERT_GT(pins, 0u);
     EXPECT_EQ(st[2 * pins].name, "P_A");
     EXPECT_EQ(st[pins].name, "u bullgear");
     EXPECT_EQ(m.root_count(), c.roots) << c.model;
