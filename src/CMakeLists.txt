@@ -95,6 +95,7 @@ add_library(antservo_nonlinear STATIC
   studies/pointing.cpp
   studies/assumption_study.cpp
   studies/study.cpp
+  studies/run.cpp
   studies/study_report.cpp
   studies/envelope.cpp
   simulation/run_summary.cpp

@@ -15,6 +15,7 @@
 #include "io/text.hpp"
 #include "studies/envelope.hpp"
 #include "studies/pointing.hpp"
+#include "studies/run.hpp"
 #include "model/units.hpp"
 #include "report/gnuplot.hpp"
 #include "report/json_writer.hpp"
@@ -121,7 +122,6 @@ int run_simulate(int argc, char** argv) {
     }
     return kExitOk;
   }
-  const multibody::AxisMachine machine(params, sc.inputs());
   // The default folder is one safe path component under out/ (the loader checks the name).
   const std::string dir = output_path_option(args, "--out", "out/" + sc.name);
   make_directories(dir);
@@ -130,23 +130,21 @@ int run_simulate(int argc, char** argv) {
   csv << simulation::timeseries_header() << '\n';  // the columns' table: simulation/output_table.cpp
 
   const double N = params.gear_ratio;
-  simulation::RunSummarizer summarizer(sc, params);
   long rows = 0;
   const auto wall0 = std::chrono::steady_clock::now();
   bool progress_shown = false;
-  // the samples of a step input, for the deviation from the linear model (bounded)
-  const bool step_input = sc.command.kind == simulation::Profile::Kind::Step || sc.wind.kind == simulation::Profile::Kind::Step;
-  std::vector<multibody::MachineSample> kept;
-  auto on_sample = [&](const multibody::MachineSample& s) {
-    summarizer.add(s);
-    if (step_input && kept.size() <= 200000) kept.push_back(s);
+  double last_shown = -1.0;
+  const bool terminal = isatty(fileno(stderr)) != 0;  // a progress bar for a person watching, never into a log file
+  double last_time = 0.0;
+  studies::RunObserver observer;
+  observer.stop = interrupt->flag();
+  observer.on_sample = [&](const multibody::MachineSample& s, const simulation::RunSummarizer& summarizer) {
     simulation::write_timeseries_row(csv.stream(), {s, summarizer, N});
     csv.stream() << '\n';
     if (++rows % 100 == 0) csv.flush();
+    last_time = s.time;
   };
-  double last_shown = -1.0;
-  const bool terminal = isatty(fileno(stderr)) != 0;  // a progress bar for a person watching, never into a log file
-  auto on_progress = [&](double f) {
+  observer.on_progress = [&](double f) {
     if (!terminal) return;
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     if (wall < 1.0 || (f < 1.0 && wall - last_shown < 0.2)) return;  // runs over a second, 5 updates a second
@@ -156,18 +154,9 @@ int run_simulate(int argc, char** argv) {
     std::fprintf(stderr, "\r[%s%s] %5.1f%%  t = %.2f s  %.1f s", std::string(filled, '#').c_str(),
                  std::string(w - filled, ' ').c_str(), 100.0 * f, f * sc.simulation.duration, wall);
   };
-  double last_time = 0.0;
-  const simulation::SimulationResult res = [&] {
-    simulation::SimulationOptions so = sc.simulation;
-    so.stop_request = interrupt->flag();
+  studies::ScenarioRun run = [&] {
     try {
-      return simulation::simulate(
-          machine, so,
-          [&](const multibody::MachineSample& s) {
-            on_sample(s);
-            last_time = s.time;
-          },
-          on_progress);
+      return studies::run_scenario(sc, observer);  // studies/run.hpp: the pipeline the study engine runs too
     } catch (const io::WriteError&) {
       if (progress_shown) std::fprintf(stderr, "\n");
       std::fprintf(stderr, "antservo simulate: the run stopped at t = %.6g s: its time series could not be written\n", last_time);
@@ -178,9 +167,8 @@ int run_simulate(int argc, char** argv) {
   if (progress_shown) std::fprintf(stderr, "\n");
   csv.close();  // checked: "completed" is said only when every row is on disk
 
-  simulation::RunSummary sum = summarizer.finish(res);
-  studies::add_linearity(sum, sc, params, kept, res.completed);
-  studies::add_spectral_pointing(sum, sc, params);  // the linear model's pointing by the spectral sum
+  const simulation::SimulationResult& res = run.result;
+  simulation::RunSummary& sum = run.summary;
   const std::string json_path = dir + "/summary.json";
   {
     std::ostringstream js;

@@ -34,6 +34,7 @@
 #include "simulation/simulate.hpp"
 #include "studies/envelope.hpp"
 #include "studies/pointing.hpp"
+#include "studies/run.hpp"
 
 #ifndef ANTSERVO_VERSION
 #define ANTSERVO_VERSION "unknown"
@@ -493,20 +494,11 @@ std::string run_values(const StudySpec& spec, const std::string& label, const st
   for (std::size_t j = 0; j < spec.keys.size(); ++j) overrides.push_back({spec.keys[j], values[j]});
   try {
     const simulation::Scenario sc = simulation::load_scenario(spec.scenario, overrides);
-    const multibody::MachineParameters params = simulation::machine_parameters(sc);
-    const multibody::AxisMachine machine(params, sc.inputs());
-    simulation::RunSummarizer summarizer(sc, params);
-    simulation::SimulationOptions so = sc.simulation;
-    so.stop_request = stop;
-    const bool step_input = sc.command.kind == simulation::Profile::Kind::Step || sc.wind.kind == simulation::Profile::Kind::Step;
-    std::vector<multibody::MachineSample> kept;
-    const simulation::SimulationResult res = simulation::simulate(machine, so, [&](const multibody::MachineSample& s) {
-      summarizer.add(s);
-      if (step_input && kept.size() <= 200000) kept.push_back(s);
-    });
-    simulation::RunSummary sum = summarizer.finish(res);
-    add_linearity(sum, sc, params, kept, res.completed);
-    studies::add_spectral_pointing(sum, sc, params);
+    RunObserver observer;
+    observer.stop = stop;
+    const ScenarioRun run = run_scenario(sc, observer);
+    const simulation::SimulationResult& res = run.result;
+    const simulation::RunSummary& sum = run.summary;
     *completed = sum.completed;
     *interrupted = !sum.completed && stop && stop->load();
     row.push_back(sum.completed ? "1" : "0");
