@@ -1,6 +1,7 @@
 #include "hydraulics/countertorque_circuit.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 namespace antservo::hydraulics {
 
@@ -39,6 +40,17 @@ CountertorqueCircuit::PairEvaluation CountertorqueCircuit::evaluate(int pair, do
   e.regulator_loss = Q > 0.0 ? (p_.P_S - P) * Q : (P - p_.P_R) * (-Q);
   e.leakage_loss = over * leak;
   return e;
+}
+
+std::string countertorque_pressure_problem(double P_ct, double P_S, double P_R) {
+  if (!std::isfinite(P_ct) || P_ct <= P_S - P_R) return "";
+  constexpr double psi = 6894.757293168361;
+  char b[256];
+  std::snprintf(b, sizeof b,
+                "countertorque pressure %.6g psi exceeds the supply over return %.6g psi: expected at most the supply over return "
+                "(the countertorque motors are fed from the supply through a regulator)",
+                P_ct / psi, (P_S - P_R) / psi);
+  return b;
 }
 
 }  // namespace antservo::hydraulics

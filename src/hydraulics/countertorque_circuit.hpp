@@ -28,6 +28,8 @@
 // and supply - shaft - losses = P_g C_c P_g' = d/dt E(P_g) (line_stored_energy).
 // At a constant axis rate w the pushing pair draws 2 V_ct w + 2 l and the backdriven
 // pair relieves 2 V_ct w - 2 l: the regulators pass 4 V_ct |w| between them.
+#include <string>
+
 #include "hydraulics/fluid_power.hpp"
 
 namespace antservo::hydraulics {
@@ -72,5 +74,11 @@ class CountertorqueCircuit {
   CountertorqueCircuitParameters p_;
   double P_set_ = 0.0, G_ = 0.0, P_rest_ = 0.0;
 };
+
+/// The one rule between the countertorque and the drive: the countertorque motors
+/// are fed from the supply through a regulator, so P_ct (Pa over return) is at most
+/// P_S - P_R. Empty when it holds; else the message (in psi, the scenario's unit),
+/// which the scenario loader, Scenario::validate and the machine all give.
+std::string countertorque_pressure_problem(double P_ct, double P_S, double P_R);
 
 }  // namespace antservo::hydraulics

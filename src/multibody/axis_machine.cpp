@@ -687,12 +687,9 @@ AxisMachine::AxisMachine(const MachineParameters& params, MachineInputs inputs)
   Impl& m = *impl_;
   const auto& ax = m.p.axis;
   const auto& o = m.p.options;
-  const double ct_max = m.p.drive.valve.P_S - m.p.drive.valve.P_R;
-  if (o.countertorque_pressure > ct_max)
-    model::throw_if_invalid({{"countertorque_pressure", model::value_text(o.countertorque_pressure) + " Pa",
-                              "a countertorque pressure at most the supply over return " + model::value_text(ct_max) +
-                                  " Pa (the countertorque motors are fed from the supply through a regulator)"}},
-                            "MachineParameters");
+  if (const std::string problem = hydraulics::countertorque_pressure_problem(o.countertorque_pressure, m.p.drive.valve.P_S, m.p.drive.valve.P_R);
+      !problem.empty())
+    model::throw_if_invalid({{"countertorque_pressure", model::value_text(o.countertorque_pressure) + " Pa", problem}}, "MachineParameters");
   if (m.ct_hydraulic) {
     const auto& c = m.ct.parameters();
     const double leak = 2.0 * c.motor_leakage * c.pressure;

@@ -1,5 +1,7 @@
 #include "simulation/scenario.hpp"
 
+#include "hydraulics/countertorque_circuit.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -552,14 +554,9 @@ Scenario parse_scenario(const std::string& text, const std::string& path, const 
     }
     if (!(dd.P_S > dd.P_R)) doc.fail("drive.supply_pressure", d, "supply pressure must exceed return pressure");
   }
-  // The countertorque motors are fed from the supply through a pressure regulator.
-  if (s.machine.countertorque_pressure > s.drive.P_S - s.drive.P_R) {
-    YAML::Node n = root["machine"]["countertorque_pressure"];
-    std::ostringstream msg;
-    msg << "countertorque pressure " << s.machine.countertorque_pressure / psi << " psi exceeds the supply over return "
-        << (s.drive.P_S - s.drive.P_R) / psi << " psi (the countertorque motors are fed from the supply through a regulator)";
-    doc.fail("machine.countertorque_pressure", n, msg.str());
-  }
+  if (const std::string problem = hydraulics::countertorque_pressure_problem(s.machine.countertorque_pressure, s.drive.P_S, s.drive.P_R);
+      !problem.empty())
+    doc.fail("machine.countertorque_pressure", root["machine"]["countertorque_pressure"], problem);
   YAML::Node cn = doc.required(root, "", "command");
   doc.require_map(cn, "command");
   {
@@ -731,10 +728,9 @@ model::ValidationIssues Scenario::validate() const {
     out.push_back({"damping", model::value_text(*lump.damping), "a damping ratio in [0, 1)"});
   for (auto& i : model::prefixed(drive.validate(), "drive")) out.push_back(i);
   for (auto& i : model::prefixed(machine.validate(), "machine")) out.push_back(i);
-  if (std::isfinite(machine.countertorque_pressure) && machine.countertorque_pressure > drive.P_S - drive.P_R)
-    out.push_back({"machine.countertorque_pressure", model::value_text(machine.countertorque_pressure / units::kPsiToPa) + " psi",
-                   "a countertorque pressure at most the supply over return " + model::value_text((drive.P_S - drive.P_R) / units::kPsiToPa) +
-                       " psi (the countertorque motors are fed from the supply through a regulator)"});
+  if (const std::string problem = hydraulics::countertorque_pressure_problem(machine.countertorque_pressure, drive.P_S, drive.P_R);
+      !problem.empty())
+    out.push_back({"machine.countertorque_pressure", model::value_text(machine.countertorque_pressure / units::kPsiToPa) + " psi", problem});
   if (position_command && !(machine.position_loop.kp > 0.0))
     out.push_back({"machine.position_loop.kp", model::value_text(machine.position_loop.kp), "a position gain > 0 (1/s) for a position command"});
   for (auto& i : command.validate("command", position_command ? ProfileLimits{1e4, "deg"} : ProfileLimits{10.0, "deg/s"})) out.push_back(i);
