@@ -140,6 +140,7 @@ target_compile_definitions(antservo PRIVATE ANTSERVO_VERSION="${PROJECT_VERSION}
 option(ANTSERVO_STATIC_PROGRAM "Link the linear program antservo statically (when libyaml-cpp.a exists)" ON)
 if(ANTSERVO_STATIC_PROGRAM AND ANTSERVO_YAML_CPP_ARCHIVE AND NOT ANTSERVO_SANITIZE AND NOT ANTSERVO_BUILD_FUZZERS)
   include(CheckCXXSourceCompiles)
+  unset(ANTSERVO_STATIC_LINK_WORKS CACHE)  # checked at every configure: the flags may have changed
   set(CMAKE_REQUIRED_LINK_OPTIONS -static)
   check_cxx_source_compiles("#include <string>\nint main() { return static_cast<int>(std::string(\"x\").size()) - 1; }"
                             ANTSERVO_STATIC_LINK_WORKS)

@@ -264,8 +264,12 @@ int run_envelope_study(const Arguments& args) {
           std::printf("    %-22s failed: %s\n", sw.name.c_str(), sw.reason.c_str());
           continue;
         }
-        std::printf("    %-22s %+12.4f %+12.4f %+12.4f   (%.4f, %.4f, %.4f)\n", sw.name.c_str(), 100.0 * sw.change[ri][0], 100.0 * sw.change[ri][1],
-                    100.0 * sw.change[ri][2], 100.0 * sw.alone[ri][0], 100.0 * sw.alone[ri][1], 100.0 * sw.alone[ri][2]);
+        if (sw.alone_completed)
+          std::printf("    %-22s %+12.4f %+12.4f %+12.4f   (%.4f, %.4f, %.4f)\n", sw.name.c_str(), 100.0 * sw.change[ri][0], 100.0 * sw.change[ri][1],
+                      100.0 * sw.change[ri][2], 100.0 * sw.alone[ri][0], 100.0 * sw.alone[ri][1], 100.0 * sw.alone[ri][2]);
+        else
+          std::printf("    %-22s %+12.4f %+12.4f %+12.4f   (alone: failed)\n", sw.name.c_str(), 100.0 * sw.change[ri][0], 100.0 * sw.change[ri][1],
+                      100.0 * sw.change[ri][2]);
       }
       if (r.floor.all_completed)
         std::printf("    %-22s %12.4f %12.4f %12.4f\n", "every switch at once", 100.0 * r.floor.all_report[ri][0],
@@ -383,6 +387,9 @@ int run_study(int argc, char** argv) {
         std::printf("  case %zu (%s): %.4g [%.4g, %.4g]\n", k, values.c_str(), *a.lo, *a.lo, *a.hi);
       else if (a.status == "above_range")
         std::printf("  case %zu (%s): above %g (no saturation at the top of the range)\n", k, values.c_str(), *a.lo);
+      else if (a.status == "failed")
+        std::printf("  case %zu (%s): a run failed at %g%s\n", k, values.c_str(), a.failed_at ? *a.failed_at : 0.0,
+                    a.lo ? (" (largest unsaturated seen " + report::JsonWriter::number(*a.lo) + ")").c_str() : "");
       else
         std::printf("  case %zu (%s): %s\n", k, values.c_str(), a.status.empty() ? "not run (interrupted)" : a.status.c_str());
     }

@@ -258,11 +258,25 @@ EnvelopePoint evaluate_point(const EnvelopeSpec& spec, double amplitude, const s
     }
     const bool wind = spec.input == "wind_step";
     const double t_step = wind ? sc.wind.time : sc.command.time;
+    // each reference on its own: the other's failure (a linearization that does not
+    // solve, an unstable one) leaves this one standing; the point is completed when
+    // the study's own reference is
+    const Reference own_ref = wind ? Reference::Linearization : Reference::ReportModel;
     for (Reference r : {Reference::ReportModel, Reference::Linearization}) {
       if (wind && r == Reference::ReportModel) continue;  // the report's model has no wind input
-      pt.by_reference[static_cast<std::size_t>(r)] = linear_deviation(params, in, spec.input, t_step, samples, r, sc.simulation);
+      Deviation& d = pt.by_reference[static_cast<std::size_t>(r)];
+      try {
+        d = linear_deviation(params, in, spec.input, t_step, samples, r, sc.simulation);
+        for (std::size_t j = 0; j < 3; ++j)
+          if (!std::isfinite(d.max_relative[j]) || !std::isfinite(d.rms_relative[j]))
+            throw std::runtime_error(std::string("the deviation from ") + reference_name(r) + " is not finite (an unstable linear model)");
+      } catch (const std::exception& e) {
+        d = Deviation{};
+        if (r == own_ref) throw;
+        pt.reference_problem = e.what();
+      }
     }
-    const Deviation& own = pt.by_reference[static_cast<std::size_t>(wind ? Reference::Linearization : Reference::ReportModel)];
+    const Deviation& own = pt.by_reference[static_cast<std::size_t>(own_ref)];
     pt.max_relative = own.max_relative;
     pt.rms_relative = own.rms_relative;
     pt.completed = true;
@@ -404,17 +418,22 @@ EnvelopeResult run_envelope(const EnvelopeSpec& spec, const std::string& dir, in
       if (sw.completed)
         for (std::size_t r = 0; r < 2; ++r)
           for (std::size_t j = 0; j < 3; ++j)
-            sw.change[r][j] = runs[i].by_reference[r].max_relative[j] - base.by_reference[r].max_relative[j];
+            sw.change[r][j] = runs[i].by_reference[r].available && base.by_reference[r].available
+                                  ? runs[i].by_reference[r].max_relative[j] - base.by_reference[r].max_relative[j]
+                                  : std::numeric_limits<double>::quiet_NaN();
       const EnvelopePoint& alone = runs[n + 1 + i];
       sw.alone_completed = alone.completed;
       if (alone.completed)
         for (std::size_t r = 0; r < 2; ++r)
-          for (std::size_t j = 0; j < 3; ++j) sw.alone[r][j] = alone.by_reference[r].max_relative[j];
+          for (std::size_t j = 0; j < 3; ++j)
+            sw.alone[r][j] = alone.by_reference[r].available ? alone.by_reference[r].max_relative[j] : std::numeric_limits<double>::quiet_NaN();
     }
     out.floor.all_completed = runs[n].completed;
     if (runs[n].completed)
       for (std::size_t r = 0; r < 2; ++r)
-        for (std::size_t j = 0; j < 3; ++j) out.floor.all_report[r][j] = runs[n].by_reference[r].max_relative[j];
+        for (std::size_t j = 0; j < 3; ++j)
+          out.floor.all_report[r][j] =
+              runs[n].by_reference[r].available ? runs[n].by_reference[r].max_relative[j] : std::numeric_limits<double>::quiet_NaN();
   }
   for (const auto& [a, p] : cache) out.points.push_back(p);
   // The operating-point view: the drive and the loop at a ladder of constant rates.
@@ -527,24 +546,24 @@ EnvelopeResult run_envelope(const EnvelopeSpec& spec, const std::string& dir, in
       for (std::size_t j = 0; j < 3; ++j) {
         w.key(kOutputs[j]).begin_object().field("amplitude", out.floor.amplitude).field("units", spec.units);
         w.key("deviation");
-        if (base.completed) w.value(base.by_reference[ri].max_relative[j]);
+        if (base.completed && base.by_reference[ri].available) w.value(base.by_reference[ri].max_relative[j]);
         else w.null();
         w.key("attribution").begin_object();
         for (const auto& sw : out.floor.switches) {
           w.key(sw.name);
-          if (sw.completed) w.value(sw.change[ri][j]);
+          if (sw.completed && std::isfinite(sw.change[ri][j])) w.value(sw.change[ri][j]);
           else w.null();
         }
         w.end_object();
         w.key("alone").begin_object();  // the deviation with each effect alone, the others at the report's
         for (const auto& sw : out.floor.switches) {
           w.key(sw.name);
-          if (sw.alone_completed) w.value(sw.alone[ri][j]);
+          if (sw.alone_completed && std::isfinite(sw.alone[ri][j])) w.value(sw.alone[ri][j]);
           else w.null();
         }
         w.end_object();
         w.key("with_every_report_assumption");
-        if (out.floor.all_completed) w.value(out.floor.all_report[ri][j]);
+        if (out.floor.all_completed && std::isfinite(out.floor.all_report[ri][j])) w.value(out.floor.all_report[ri][j]);
         else w.null();
         w.end_object();
       }

@@ -76,6 +76,7 @@ struct EnvelopePoint {
   /// the report's model, or for a wind step against the linearization.
   std::array<double, 3> max_relative{}, rms_relative{};
   std::array<Deviation, 2> by_reference{};  ///< indexed by Reference
+  std::string reference_problem;  ///< why the other reference is not available (completed points)
 };
 
 /// One amplitude: the machine against the linear model.

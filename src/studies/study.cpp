@@ -66,8 +66,8 @@ const char* const kStatColumns[] = {"integrator_statistics.steps", "integrator_s
 
 std::string csv_field(const std::string& s) {
   std::string t = s;
-  for (char& c : t)
-    if (c == '\n' || c == '\r') c = ' ';
+  for (char& c : t)  // one line of text: any control character (a newline, a tab) becomes a space
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = ' ';
   if (t.find_first_of(",\"") == std::string::npos) return t;
   std::string q = "\"";
   for (char c : t) q += c == '"' ? std::string("\"\"") : std::string(1, c);
@@ -573,7 +573,8 @@ std::map<long, TableRow> read_results(const std::string& path, const std::string
   const std::vector<std::string> lines = complete_lines(text);
   if (lines.empty()) throw input::InputError(path, 1, "", "empty: no header line (not a study's results table)");
   if (expected_header && lines[0] != *expected_header)
-    throw input::InputError(path, 1, "", "its header differs from this study's columns: not the results of this study");
+    throw input::InputError(path, 1, "", "its header differs from this study's columns: not the results of this study, or written by another "
+                            "version of antservo whose table has other columns (run the study again without --resume)");
   *header = lines[0];
   const std::vector<std::string> names = io::split_csv_line(lines[0]);
   if (names.size() < n_keys + 3 || names[0] != "case" || names[n_keys + 1] != "completed" || names[n_keys + 2] != "reason")
@@ -857,7 +858,12 @@ SlewSearchResult search_slew_rates(const StudySpec& spec, const std::string& dir
   const std::size_t sat_col = col("time_in_saturation_s");
   using Answer = SlewRateAnswer;
   std::vector<Answer> answers(spec.cases.size());
-  std::vector<std::string> found;
+  struct FoundRow {
+    std::size_t k;
+    double v;
+    std::string line;
+  };
+  std::vector<FoundRow> found;
   std::mutex mu;
   std::atomic<std::size_t> next{0};
   std::atomic<long> runs{0};
@@ -880,38 +886,56 @@ SlewSearchResult search_slew_rates(const StudySpec& spec, const std::string& dir
         const double sat = sat_col < cells.size() ? std::strtod(cells[sat_col].c_str(), nullptr) : 0.0;
         {
           std::lock_guard<std::mutex> lock(mu);
-          found.push_back(std::move(row));
+          found.push_back({k, v, std::move(row)});
         }
         if (!completed) return 2;
         return sat > 0.0 ? 1 : 0;
       };
+      // 0: no saturation, 1: saturation, 2: the run failed (neither: the search stops
+      // there and says so), 3: interrupted
+      double lo = q.from, hi = q.to;
+      bool stopped = false;
       const int r_to = run(q.to);
-      if (r_to == 3) break;
-      if (r_to == 0) {
+      if (r_to == 3) stopped = true;
+      else if (r_to == 0) {
         a.lo = q.to;
         a.status = "above_range";
         continue;
+      } else if (r_to == 2) {
+        a.status = "failed";
+        a.failed_at = q.to;
       }
-      const int r_from = run(q.from);
-      if (r_from == 3) break;
-      if (r_from != 0) {
-        a.status = r_from == 1 ? "saturated_throughout" : "failed";
-        if (r_from == 1) a.hi = q.from;
-        continue;
+      if (!stopped) {
+        const int r_from = run(q.from);
+        if (r_from == 3) stopped = true;
+        else if (r_from != 0) {
+          a.status = r_from == 1 ? "saturated_throughout" : "failed";
+          if (r_from == 1) a.hi = q.from;
+          else a.failed_at = q.from;
+          a.lo.reset();
+          continue;
+        }
+        if (!stopped && r_to == 2) {
+          a.lo = q.from;  // the largest unsaturated rate seen: a lower bound
+          continue;
+        }
       }
-      double lo = q.from, hi = q.to;
-      bool stopped = false;
-      while (hi / lo - 1.0 > q.tolerance && a.runs < 40) {
+      while (!stopped && hi / lo - 1.0 > q.tolerance && a.runs < 40) {
         const double m = std::sqrt(lo * hi);
         const int r = run(m);
-        if (r == 3) {
-          stopped = true;
+        if (r == 3) stopped = true;
+        else if (r == 2) {
+          a.status = "failed";
+          a.failed_at = m;
           break;
-        }
-        (r == 0 ? lo : hi) = m;  // a failed run counts as not within
+        } else (r == 0 ? lo : hi) = m;
       }
-      if (stopped) break;
+      if (stopped) {
+        if (a.runs > 0) a.status = "interrupted";
+        break;
+      }
       a.lo = lo;
+      if (a.status == "failed") continue;
       a.hi = hi;
       a.status = "bracketed";
     }
@@ -922,9 +946,11 @@ SlewSearchResult search_slew_rates(const StudySpec& spec, const std::string& dir
   worker();
   for (auto& t : threads) t.join();
   {
+    // by case, then by value: the same file for any number of jobs
+    std::sort(found.begin(), found.end(), [](const FoundRow& a, const FoundRow& b) { return a.k != b.k ? a.k < b.k : a.v < b.v; });
     io::OutputFile f(dir + "/rate_search.csv");
     f << header << '\n';
-    for (const auto& r : found) f << r << '\n';
+    for (const auto& r : found) f << r.line << '\n';
     f.close();
   }
   std::ostringstream js;
@@ -948,6 +974,7 @@ SlewSearchResult search_slew_rates(const StudySpec& spec, const std::string& dir
     if (a.lo && a.hi) w.begin_array().value(*a.lo).value(*a.hi).end_array();
     else w.null();
     w.field("status", a.status.empty() ? std::string("not_run") : a.status).field("runs", static_cast<long>(a.runs));
+    if (a.failed_at) w.field("failed_at", *a.failed_at);
     w.end_object();
   }
   w.end_array().end_object();

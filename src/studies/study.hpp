@@ -137,14 +137,19 @@ long search_countertorque_thresholds(const StudySpec& spec, const std::string& d
 /// time in valve saturation, bisected in log space until hi/lo - 1 <= tolerance.
 /// Statuses: "bracketed" (lo unsaturated, hi saturated), "above_range" (unsaturated
 /// at `to`), "saturated_throughout" (saturated at `from`), "failed" (a run that did
-/// not complete at an end). The runs' rows (the results columns with the search key
+/// not complete, at an end or inside: the search stops there, `failed_at` names it and
+/// largest_unsaturated is the largest unsaturated value seen), "interrupted". The runs' rows (the results columns with the search key
 /// added, "search" in the case column) go to DIR/rate_search.csv and the answers to
 /// DIR/slew.json ({"keys", "units", "criterion", "tolerance", "cases": [{"values",
 /// "largest_unsaturated", "bracket", "status", "runs"}]}). Nothing without a search
 /// block.
 struct SlewRateAnswer {
-  std::optional<double> lo, hi;  ///< the bracket: no saturation at lo, saturation (or a failed run) at hi
-  std::string status;            ///< bracketed, above_range, saturated_throughout, failed; empty: not run (interrupted)
+  std::optional<double> lo, hi;  ///< the bracket: no saturation at lo, saturation at hi
+  /// bracketed, above_range, saturated_throughout, failed (a run did not complete:
+  /// lo is then the largest unsaturated value seen, hi unset), interrupted (partly
+  /// searched); empty: not run
+  std::string status;
+  std::optional<double> failed_at;  ///< the value whose run did not complete
   int runs = 0;
 };
 struct SlewSearchResult {

@@ -7,8 +7,6 @@
 set -uo pipefail
 exe="$1"
 src="$2"
-work="$(mktemp -d /tmp/antservo-slurm-test.XXXXXX)"
-cluster="$work/cluster"
 # Skipped (ctest SKIP_RETURN_CODE 77, with the reason) where the cluster cannot be
 # had: not root, or Slurm and munge not installed. CI runs as root with both, so
 # there a cluster that does not start is a failure.
@@ -24,6 +22,8 @@ fi
 for b in munged slurmctld slurmd sbatch sinfo; do
   command -v "$b" >/dev/null || skip "$b not found (scripts/install-deps.sh installs slurm-wlm and munge)"
 done
+work="$(mktemp -d /tmp/antservo-slurm-test.XXXXXX)"
+cluster="$work/cluster"
 cleanup() { "$src/tests/cli/slurm_cluster.sh" stop "$cluster"; }
 trap cleanup EXIT
 if ! out="$("$src/tests/cli/slurm_cluster.sh" start "$cluster" 2>&1)"; then
