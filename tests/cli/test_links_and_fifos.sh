@@ -3,7 +3,7 @@
 # /dev/zero (issue 19). A writer must leave the link's target untouched (it refuses
 # the link, or replaces it, never writes through it); a reader must refuse a FIFO or a
 # device at once, exit 3, and never hang or exhaust memory (each run under a 20 s
-# timeout and a 2 GB memory cap).
+# timeout and a 2 GB memory cap: ulimit -v, or under ASan its allocation limit).
 # Usage: test_links_and_fifos.sh ANTSERVO SOURCE_DIR
 set -uo pipefail
 A="$1"
@@ -13,7 +13,14 @@ trap 'rm -rf "$work"' EXIT
 cd "$work" || exit 1
 fails=0
 fail() { echo "FAIL: $*" >&2; fails=$((fails + 1)); }
-run() { (ulimit -v 2000000; timeout 20 "$A" "$@") > run.log 2>&1; }
+# Under AddressSanitizer (the --sanitize suite) the program reserves terabytes of
+# address space for its shadow memory, so ulimit -v cannot cap it: the cap is then
+# ASan's own, max_allocation_size_mb (a larger request is an ASan report, a failure).
+if [ -n "${ASAN_OPTIONS:-}" ] || ldd "$A" 2>/dev/null | grep -q libasan; then
+  run() { (export ASAN_OPTIONS="${ASAN_OPTIONS:-}${ASAN_OPTIONS:+:}max_allocation_size_mb=2000"; timeout 20 "$A" "$@") > run.log 2>&1; }
+else
+  run() { (ulimit -v 2000000; timeout 20 "$A" "$@") > run.log 2>&1; }
+fi
 
 cat > s.yaml <<YAML
 name: s
