@@ -207,12 +207,19 @@ std::string default_folder(const std::string& file) {
   return stem;
 }
 
-/// " and down to A" for a crossing whose band has a lower edge (friction), else "".
-std::string lower_text(const studies::EnvelopeCrossing& c) {
-  if (!c.lower_amplitude) return "";
-  char b[64];
-  std::snprintf(b, sizeof b, " and down to %.4g", *c.lower_amplitude);
-  return b;
+/// One line per crossing: the band within the threshold, its lower edge when the
+/// smallest steps deviate too (friction).
+void print_crossings(const std::vector<studies::EnvelopeCrossing>& crossings, const std::string& units) {
+  for (const auto& c : crossings) {
+    if (!c.amplitude) {
+      std::printf("  %-14s %5.1f %%  not within at any amplitude searched\n", c.output.c_str(), 100.0 * c.threshold);
+      continue;
+    }
+    char lower[64] = "";
+    if (c.lower_amplitude) std::snprintf(lower, sizeof lower, " and down to %.4g", *c.lower_amplitude);
+    std::printf("  %-14s %5.1f %%  within up to %.4g %s%s%s\n", c.output.c_str(), 100.0 * c.threshold, *c.amplitude, units.c_str(),
+                c.above_range ? " (the top of the range searched)" : "", lower);
+  }
 }
 
 int run_envelope_study(const Arguments& args) {
@@ -229,25 +236,11 @@ int run_envelope_study(const Arguments& args) {
   studies::write_study_outputs(out);
   long failed = 0;
   for (const auto& p : r.points) failed += p.completed ? 0 : 1;
-  for (const auto& c : r.crossings) {
-    if (c.amplitude)
-      std::printf("  %-14s %5.1f %%  within up to %.4g %s%s%s\n", c.output.c_str(), 100.0 * c.threshold, *c.amplitude, spec.units.c_str(),
-                  c.above_range ? " (the top of the range searched)" : "",
-                  lower_text(c).c_str());
-    else
-      std::printf("  %-14s %5.1f %%  not within at any amplitude searched\n", c.output.c_str(), 100.0 * c.threshold);
-  }
+  print_crossings(r.crossings, spec.units);
   {
     // the amplitude nonlinearity alone, and the small-amplitude floor by model form
-    const auto& lin = r.by_reference[static_cast<std::size_t>(studies::Reference::Linearization)];
     std::printf("  against the machine's own linearization (the amplitude nonlinearity alone):\n");
-    for (const auto& c : lin) {
-      if (c.amplitude)
-        std::printf("  %-14s %5.1f %%  within up to %.4g %s%s%s\n", c.output.c_str(), 100.0 * c.threshold, *c.amplitude, spec.units.c_str(),
-                    c.above_range ? " (the top of the range searched)" : "", lower_text(c).c_str());
-      else
-        std::printf("  %-14s %5.1f %%  not within at any amplitude searched\n", c.output.c_str(), 100.0 * c.threshold);
-    }
+    print_crossings(r.by_reference[static_cast<std::size_t>(studies::Reference::Linearization)], spec.units);
     const bool wind = spec.input == "wind_step";
     const std::size_t ri = static_cast<std::size_t>(wind ? studies::Reference::Linearization : studies::Reference::ReportModel);
     const studies::EnvelopePoint* base = nullptr;
@@ -264,12 +257,11 @@ int run_envelope_study(const Arguments& args) {
           std::printf("    %-22s failed: %s\n", sw.name.c_str(), sw.reason.c_str());
           continue;
         }
+        char alone[96] = "(alone: failed)";
         if (sw.alone_completed)
-          std::printf("    %-22s %+12.4f %+12.4f %+12.4f   (%.4f, %.4f, %.4f)\n", sw.name.c_str(), 100.0 * sw.change[ri][0], 100.0 * sw.change[ri][1],
-                      100.0 * sw.change[ri][2], 100.0 * sw.alone[ri][0], 100.0 * sw.alone[ri][1], 100.0 * sw.alone[ri][2]);
-        else
-          std::printf("    %-22s %+12.4f %+12.4f %+12.4f   (alone: failed)\n", sw.name.c_str(), 100.0 * sw.change[ri][0], 100.0 * sw.change[ri][1],
-                      100.0 * sw.change[ri][2]);
+          std::snprintf(alone, sizeof alone, "(%.4f, %.4f, %.4f)", 100.0 * sw.alone[ri][0], 100.0 * sw.alone[ri][1], 100.0 * sw.alone[ri][2]);
+        std::printf("    %-22s %+12.4f %+12.4f %+12.4f   %s\n", sw.name.c_str(), 100.0 * sw.change[ri][0], 100.0 * sw.change[ri][1],
+                    100.0 * sw.change[ri][2], alone);
       }
       if (r.floor.all_completed)
         std::printf("    %-22s %12.4f %12.4f %12.4f\n", "every switch at once", 100.0 * r.floor.all_report[ri][0],

@@ -161,8 +161,8 @@ long SimulationOptions::output_rows() const {
 /// The state at t = 0 (SimulationResult::initial_mode and the trim's fields in
 /// `res`): the trim when options ask for it, then every stuck friction joint that
 /// needs more than its breakaway released.
-void start_state(const multibody::AxisMachine& machine, const SimulationOptions& o, const multibody::MachineInputs& in,
-                 std::vector<double>& y, SimulationResult& res) {
+static void start_state(const multibody::AxisMachine& machine, const SimulationOptions& o, const multibody::MachineInputs& in,
+                        std::vector<double>& y, SimulationResult& res) {
   if (o.initial == SimulationOptions::Initial::Trim) {
     // the steady state of the inputs at t = 0 (simulation/trim.hpp): first with the
     // friction joints stuck where they can hold (the rest state of a run with no load,
@@ -234,16 +234,21 @@ void start_state(const multibody::AxisMachine& machine, const SimulationOptions&
   }
 }
 
+/// The machine's preloaded rest state (its initial_state) as y = (q, u, z).
+static std::vector<double> rest_state(MachineOde& ode) {
+  const SimTK::Vector& Y0 = ode.state().getY();
+  std::vector<double> y(static_cast<std::size_t>(ode.size()));
+  for (int i = 0; i < ode.size(); ++i) y[static_cast<std::size_t>(i)] = Y0[i];
+  return y;
+}
+
 std::vector<double> initial_state_vector(const multibody::AxisMachine& machine, const SimulationOptions& o, SimulationResult* info) {
   model::throw_if_invalid(o.validate(), "SimulationOptions");
   const multibody::MachineInputs& in = o.inputs ? *o.inputs : machine.inputs();
   MachineOde ode(machine, DerivativePath::Direct, in);
-  const SimTK::Vector& Y0 = ode.state().getY();
-  std::vector<double> y(static_cast<std::size_t>(ode.size()));
-  for (int i = 0; i < ode.size(); ++i) y[static_cast<std::size_t>(i)] = Y0[i];
+  std::vector<double> y = rest_state(ode);
   SimulationResult r;
   start_state(machine, o, in, y, r);
-  r.initial_y = y;
   if (info) *info = r;
   return y;
 }
@@ -267,12 +272,8 @@ SimulationResult simulate(const multibody::AxisMachine& machine, const Simulatio
                             "integrator cvode, or machine.friction: false");
   if (o.integrator == Integrator::Cvode) {
     MachineOde ode(machine, o.derivative, in);
-    const int n = ode.size();
-    std::vector<double> y(static_cast<std::size_t>(n));
-    const SimTK::Vector& Y0 = ode.state().getY();
-    for (int i = 0; i < n; ++i) y[static_cast<std::size_t>(i)] = Y0[i];
+    std::vector<double> y = rest_state(ode);
     start_state(machine, o, in, y, res);
-    res.initial_y = y;
     ode.load(0.0, y.data());
     CvodeOptions co;
     co.relative_tolerance = o.tolerance;

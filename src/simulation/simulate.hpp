@@ -119,7 +119,6 @@ struct SimulationResult {
   int trim_iterations = 0;
   std::string trim_problem;
   int breakaways_at_start = 0;  ///< friction joints released at t = 0
-  std::vector<double> initial_y;  ///< the state (q, u, z) the run started from (CVODE runs)
 };
 
 /// The state (q, u, z) a CVODE run of `machine` under `options` starts from: its

@@ -148,54 +148,44 @@ void deviation_from(const LinearModel& m, double t_step, const std::vector<multi
   const Eigen::MatrixXd& H = m.H;
   const std::function<double(double)>& u = m.u;
   if (samples.size() < 2) throw std::runtime_error("fewer than two samples");
-    const double dt = samples[1].time - samples[0].time;
-    const Discrete whole = discretize(F, G, dt);
-    Eigen::VectorXd x = Eigen::VectorXd::Zero(F.rows());
-    std::array<double, 3> peak{}, worst{}, sum2{};
-    const multibody::MachineSample& s0 = samples.front();
-    const std::array<double, 3> y0 = {s0.tachometer, s0.encoder_rate, s0.autocollimator_rate};
-    const double u0 = u ? u(s0.time) : 0.0;
-    for (std::size_t k = 0; k < samples.size(); ++k) {
-      if (k > 0) {
-        const double ta = samples[k - 1].time, tb = samples[k].time;
-        const double ua = (u ? u(ta) : 0.0) - u0, ub = (u ? u(tb) : 0.0) - u0;
-        if (std::abs(tb - ta - dt) > 1e-9 * dt) {  // a short last interval
-          const Discrete d = discretize(F, G, tb - ta);
-          x = d.Phi * x + d.Gamma * ua;
-        } else if (t_step > ta && t_step < tb) {  // the step's instant inside the interval: split there
-          const Discrete d1 = discretize(F, G, t_step - ta), d2 = discretize(F, G, tb - t_step);
-          x = d1.Phi * x + d1.Gamma * ua;
-          x = d2.Phi * x + d2.Gamma * ub;
-        } else {
-          x = whole.Phi * x + whole.Gamma * (t_step <= ta ? ub : ua);
-        }
-      }
-      const Eigen::Vector3d yl = H * x;
-      const multibody::MachineSample& s = samples[k];
-      const std::array<double, 3> ym = {s.tachometer - y0[0], s.encoder_rate - y0[1], s.autocollimator_rate - y0[2]};
-      for (int j = 0; j < 3; ++j) {
-        peak[j] = std::max(peak[j], std::abs(yl(j)));
-        worst[j] = std::max(worst[j], std::abs(ym[j] - yl(j)));
-        sum2[j] += (ym[j] - yl(j)) * (ym[j] - yl(j));
+  const double dt = samples[1].time - samples[0].time;
+  const Discrete whole = discretize(F, G, dt);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(F.rows());
+  std::array<double, 3> peak{}, worst{}, sum2{};
+  const multibody::MachineSample& s0 = samples.front();
+  const std::array<double, 3> y0 = {s0.tachometer, s0.encoder_rate, s0.autocollimator_rate};
+  const double u0 = u ? u(s0.time) : 0.0;
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    if (k > 0) {
+      const double ta = samples[k - 1].time, tb = samples[k].time;
+      const double ua = (u ? u(ta) : 0.0) - u0, ub = (u ? u(tb) : 0.0) - u0;
+      if (std::abs(tb - ta - dt) > 1e-9 * dt) {  // a short last interval
+        const Discrete d = discretize(F, G, tb - ta);
+        x = d.Phi * x + d.Gamma * ua;
+      } else if (t_step > ta && t_step < tb) {  // the step's instant inside the interval: split there
+        const Discrete d1 = discretize(F, G, t_step - ta), d2 = discretize(F, G, tb - t_step);
+        x = d1.Phi * x + d1.Gamma * ua;
+        x = d2.Phi * x + d2.Gamma * ub;
+      } else {
+        x = whole.Phi * x + whole.Gamma * (t_step <= ta ? ub : ua);
       }
     }
+    const Eigen::Vector3d yl = H * x;
+    const multibody::MachineSample& s = samples[k];
+    const std::array<double, 3> ym = {s.tachometer - y0[0], s.encoder_rate - y0[1], s.autocollimator_rate - y0[2]};
     for (int j = 0; j < 3; ++j) {
-      max_relative[static_cast<std::size_t>(j)] = peak[j] > 0.0 ? worst[j] / peak[j] : 0.0;
-      rms_relative[static_cast<std::size_t>(j)] = peak[j] > 0.0 ? std::sqrt(sum2[j] / static_cast<double>(samples.size())) / peak[j] : 0.0;
+      peak[j] = std::max(peak[j], std::abs(yl(j)));
+      worst[j] = std::max(worst[j], std::abs(ym[j] - yl(j)));
+      sum2[j] += (ym[j] - yl(j)) * (ym[j] - yl(j));
     }
+  }
+  for (int j = 0; j < 3; ++j) {
+    max_relative[static_cast<std::size_t>(j)] = peak[j] > 0.0 ? worst[j] / peak[j] : 0.0;
+    rms_relative[static_cast<std::size_t>(j)] = peak[j] > 0.0 ? std::sqrt(sum2[j] / static_cast<double>(samples.size())) / peak[j] : 0.0;
+  }
 }
 
 }  // namespace
-
-void linear_deviation(const multibody::MachineParameters& params, const multibody::MachineInputs& in, const std::string& input,
-                      double t_step, const std::vector<multibody::MachineSample>& samples, std::array<double, 3>& max_relative,
-                      std::array<double, 3>& rms_relative) {
-  if (samples.size() < 2) throw std::runtime_error("fewer than two samples");
-  const Deviation d = linear_deviation(params, in, input, t_step, samples,
-                                       input == "wind_step" ? Reference::Linearization : Reference::ReportModel, simulation::SimulationOptions{});
-  max_relative = d.max_relative;
-  rms_relative = d.rms_relative;
-}
 
 Deviation linear_deviation(const multibody::MachineParameters& params, const multibody::MachineInputs& in, const std::string& input,
                            double t_step, const std::vector<multibody::MachineSample>& samples, Reference reference,
@@ -323,23 +313,27 @@ EnvelopeResult run_envelope(const EnvelopeSpec& spec, const std::string& dir, in
   }
   std::map<double, EnvelopePoint> cache;
   std::mutex mu;
-  auto eval_many = [&](const std::vector<double>& as) {
+  // body(i) for i < n on `jobs` threads, each taking the next i
+  auto parallel = [jobs](std::size_t n, const std::function<void(std::size_t)>& body) {
     std::atomic<std::size_t> next{0};
     auto worker = [&] {
-      for (std::size_t i; (i = next.fetch_add(1)) < as.size();) {
-        {
-          std::lock_guard<std::mutex> l(mu);
-          if (cache.count(as[i])) continue;
-        }
-        EnvelopePoint p = envelope_point(spec, as[i]);
-        std::lock_guard<std::mutex> l(mu);
-        cache[as[i]] = p;
-      }
+      for (std::size_t i; (i = next.fetch_add(1)) < n;) body(i);
     };
     std::vector<std::thread> ts;
     for (int j = 1; j < std::max(1, jobs); ++j) ts.emplace_back(worker);
     worker();
     for (auto& t : ts) t.join();
+  };
+  auto eval_many = [&](const std::vector<double>& as) {
+    parallel(as.size(), [&](std::size_t i) {
+      {
+        std::lock_guard<std::mutex> l(mu);
+        if (cache.count(as[i])) return;
+      }
+      EnvelopePoint p = envelope_point(spec, as[i]);
+      std::lock_guard<std::mutex> l(mu);
+      cache[as[i]] = p;
+    });
   };
   std::vector<double> ladder;
   for (int k = 0; k < spec.ladder; ++k)
@@ -395,21 +389,14 @@ EnvelopeResult run_envelope(const EnvelopeSpec& spec, const std::string& dir, in
     const std::size_t n = out.floor.switches.size();
     // runs [0, n): switch i at the report's; n: all of them; n + 1 + i: all but i
     std::vector<EnvelopePoint> runs(2 * n + 1);
-    std::atomic<std::size_t> next{0};
-    auto worker = [&] {
-      for (std::size_t i; (i = next.fetch_add(1)) < runs.size();) {
-        std::vector<input::Override> extra;
-        if (i < n) extra.push_back({out.floor.switches[i].key, out.floor.switches[i].value});
-        else
-          for (std::size_t k = 0; k < n; ++k)
-            if (i == n || k != i - n - 1) extra.push_back({out.floor.switches[k].key, out.floor.switches[k].value});
-        runs[i] = evaluate_point(spec, spec.from, extra);
-      }
-    };
-    std::vector<std::thread> ts;
-    for (int j = 1; j < std::max(1, jobs); ++j) ts.emplace_back(worker);
-    worker();
-    for (auto& t : ts) t.join();
+    parallel(runs.size(), [&](std::size_t i) {
+      std::vector<input::Override> extra;
+      if (i < n) extra.push_back({out.floor.switches[i].key, out.floor.switches[i].value});
+      else
+        for (std::size_t k = 0; k < n; ++k)
+          if (i == n || k != i - n - 1) extra.push_back({out.floor.switches[k].key, out.floor.switches[k].value});
+      runs[i] = evaluate_point(spec, spec.from, extra);
+    });
     const EnvelopePoint& base = cache.at(spec.from);
     for (std::size_t i = 0; i < n; ++i) {
       FloorSwitch& sw = out.floor.switches[i];

@@ -88,16 +88,12 @@ EnvelopePoint envelope_point(const EnvelopeSpec& spec, double amplitude);
 void add_linearity(simulation::RunSummary& summary, const simulation::Scenario& sc, const multibody::MachineParameters& params,
                    const std::vector<multibody::MachineSample>& samples, bool completed);
 
-/// The deviation of a run already made from the linear model's response to the same
-/// step input (`input`: rate_step, position_step or wind_step; `t_step` the step's
-/// time): max |machine - linear| / max |linear| and the rms over the same peak, by
-/// output. The reference: the report's model (for a wind step, which it has no input
-/// for, the machine's linearization) unless `reference` says; `options` (the run's)
-/// set the linearization's starting state. Throws std::runtime_error with fewer than
-/// two samples, std::invalid_argument for the report's model of a wind step.
-void linear_deviation(const multibody::MachineParameters& params, const multibody::MachineInputs& in, const std::string& input,
-                      double t_step, const std::vector<multibody::MachineSample>& samples, std::array<double, 3>& max_relative,
-                      std::array<double, 3>& rms_relative);
+/// The deviation of a run already made from the linear model `reference`'s response
+/// to the same step input (`input`: rate_step, position_step or wind_step; `t_step`
+/// the step's time): max |machine - linear| / max |linear| and the rms over the same
+/// peak, by output; `options` (the run's) set the linearization's starting state.
+/// Throws std::runtime_error with fewer than two samples, std::invalid_argument for
+/// the report's model of a wind step (it has no wind input).
 Deviation linear_deviation(const multibody::MachineParameters& params, const multibody::MachineInputs& in, const std::string& input,
                            double t_step, const std::vector<multibody::MachineSample>& samples, Reference reference,
                            const simulation::SimulationOptions& options);

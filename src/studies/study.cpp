@@ -856,8 +856,7 @@ SlewSearchResult search_slew_rates(const StudySpec& spec, const std::string& dir
     return static_cast<std::size_t>(it - names.begin());
   };
   const std::size_t sat_col = col("time_in_saturation_s");
-  using Answer = SlewRateAnswer;
-  std::vector<Answer> answers(spec.cases.size());
+  std::vector<SlewRateAnswer> answers(spec.cases.size());
   struct FoundRow {
     std::size_t k;
     double v;
@@ -868,76 +867,72 @@ SlewSearchResult search_slew_rates(const StudySpec& spec, const std::string& dir
   std::atomic<std::size_t> next{0};
   std::atomic<long> runs{0};
   std::atomic<bool> interrupted_any{false};
+  enum class Outcome { Unsaturated, Saturated, Failed, Interrupted };
+  // one case's search; false when a stop request interrupted it
+  auto search = [&](std::size_t k, SlewRateAnswer& a) {
+    auto run = [&](double v) {
+      std::vector<std::string> values = spec.cases[k];
+      for (std::size_t j = 0; j < q.keys.size(); ++j) values.push_back(grid_number(v));
+      bool completed = false, interrupted = false;
+      std::string row = run_values(ss, "search", values, o.stop, &completed, &interrupted);
+      if (interrupted) return Outcome::Interrupted;
+      ++runs;
+      ++a.runs;
+      const std::vector<std::string> cells = io::split_csv_line(row);
+      const double sat = sat_col < cells.size() ? std::strtod(cells[sat_col].c_str(), nullptr) : 0.0;
+      {
+        std::lock_guard<std::mutex> lock(mu);
+        found.push_back({k, v, std::move(row)});
+      }
+      if (!completed) return Outcome::Failed;  // neither saturated nor not: the search stops there and says so
+      return sat > 0.0 ? Outcome::Saturated : Outcome::Unsaturated;
+    };
+    const Outcome at_to = run(q.to);
+    if (at_to == Outcome::Interrupted) return false;
+    if (at_to == Outcome::Unsaturated) {
+      a.lo = q.to;
+      a.status = "above_range";
+      return true;
+    }
+    const Outcome at_from = run(q.from);
+    if (at_from == Outcome::Interrupted) return false;
+    if (at_from == Outcome::Saturated) {
+      a.hi = q.from;
+      a.status = "saturated_throughout";
+      return true;
+    }
+    if (at_from == Outcome::Failed || at_to == Outcome::Failed) {
+      if (at_from == Outcome::Unsaturated) a.lo = q.from;  // the largest unsaturated value seen
+      a.failed_at = at_from == Outcome::Failed ? q.from : q.to;
+      a.status = "failed";
+      return true;
+    }
+    double lo = q.from, hi = q.to;
+    while (hi / lo - 1.0 > q.tolerance && a.runs < 40) {
+      const double m = std::sqrt(lo * hi);
+      const Outcome r = run(m);
+      if (r == Outcome::Interrupted) return false;
+      if (r == Outcome::Failed) {
+        a.lo = lo;
+        a.failed_at = m;
+        a.status = "failed";
+        return true;
+      }
+      (r == Outcome::Unsaturated ? lo : hi) = m;
+    }
+    a.lo = lo;
+    a.hi = hi;
+    a.status = "bracketed";
+    return true;
+  };
   auto worker = [&] {
     while (!(o.stop && o.stop->load())) {
       const std::size_t k = next.fetch_add(1);
       if (k >= spec.cases.size()) return;
-      Answer& a = answers[k];
-      // 0: completed and unsaturated, 1: saturated, 2: failed, 3: interrupted
-      auto run = [&](double v) {
-        std::vector<std::string> values = spec.cases[k];
-        for (std::size_t j = 0; j < q.keys.size(); ++j) values.push_back(grid_number(v));
-        bool completed = false, interrupted = false;
-        std::string row = run_values(ss, "search", values, o.stop, &completed, &interrupted);
-        if (interrupted) return 3;
-        ++runs;
-        ++a.runs;
-        const std::vector<std::string> cells = io::split_csv_line(row);
-        const double sat = sat_col < cells.size() ? std::strtod(cells[sat_col].c_str(), nullptr) : 0.0;
-        {
-          std::lock_guard<std::mutex> lock(mu);
-          found.push_back({k, v, std::move(row)});
-        }
-        if (!completed) return 2;
-        return sat > 0.0 ? 1 : 0;
-      };
-      // 0: no saturation, 1: saturation, 2: the run failed (neither: the search stops
-      // there and says so), 3: interrupted
-      double lo = q.from, hi = q.to;
-      bool stopped = false;
-      const int r_to = run(q.to);
-      if (r_to == 3) stopped = true;
-      else if (r_to == 0) {
-        a.lo = q.to;
-        a.status = "above_range";
-        continue;
-      } else if (r_to == 2) {
-        a.status = "failed";
-        a.failed_at = q.to;
-      }
-      if (!stopped) {
-        const int r_from = run(q.from);
-        if (r_from == 3) stopped = true;
-        else if (r_from != 0) {
-          a.status = r_from == 1 ? "saturated_throughout" : "failed";
-          if (r_from == 1) a.hi = q.from;
-          else a.failed_at = q.from;
-          a.lo.reset();
-          continue;
-        }
-        if (!stopped && r_to == 2) {
-          a.lo = q.from;  // the largest unsaturated rate seen: a lower bound
-          continue;
-        }
-      }
-      while (!stopped && hi / lo - 1.0 > q.tolerance && a.runs < 40) {
-        const double m = std::sqrt(lo * hi);
-        const int r = run(m);
-        if (r == 3) stopped = true;
-        else if (r == 2) {
-          a.status = "failed";
-          a.failed_at = m;
-          break;
-        } else (r == 0 ? lo : hi) = m;
-      }
-      if (stopped) {
-        if (a.runs > 0) a.status = "interrupted";
+      if (!search(k, answers[k])) {
+        answers[k].status = answers[k].runs > 0 ? "interrupted" : "";
         break;
       }
-      a.lo = lo;
-      if (a.status == "failed") continue;
-      a.hi = hi;
-      a.status = "bracketed";
     }
     if (o.stop && o.stop->load()) interrupted_any = true;
   };
@@ -948,10 +943,9 @@ SlewSearchResult search_slew_rates(const StudySpec& spec, const std::string& dir
   {
     // by case, then by value: the same file for any number of jobs
     std::sort(found.begin(), found.end(), [](const FoundRow& a, const FoundRow& b) { return a.k != b.k ? a.k < b.k : a.v < b.v; });
-    io::OutputFile f(dir + "/rate_search.csv");
-    f << header << '\n';
-    for (const auto& r : found) f << r.line << '\n';
-    f.close();
+    std::string text = header + '\n';
+    for (const auto& r : found) text += r.line + '\n';
+    io::write_file(dir + "/rate_search.csv", text);
   }
   std::ostringstream js;
   report::JsonWriter w(js);
@@ -962,7 +956,7 @@ SlewSearchResult search_slew_rates(const StudySpec& spec, const std::string& dir
   w.field("from", q.from).field("to", q.to).field("tolerance", q.tolerance).field("interrupted", interrupted_any.load());
   w.key("cases").begin_array();
   for (std::size_t k = 0; k < spec.cases.size(); ++k) {
-    const Answer& a = answers[k];
+    const SlewRateAnswer& a = answers[k];
     w.begin_object().field("case", static_cast<long>(k));
     w.key("values").begin_object();
     for (std::size_t j = 0; j < spec.keys.size(); ++j) w.field(spec.keys[j], spec.cases[k][j]);
@@ -979,9 +973,7 @@ SlewSearchResult search_slew_rates(const StudySpec& spec, const std::string& dir
   }
   w.end_array().end_object();
   js << '\n';
-  io::OutputFile f(dir + "/slew.json");
-  f << js.str();
-  f.close();
+  io::write_file(dir + "/slew.json", js.str());
   out.runs = runs.load();
   out.interrupted = interrupted_any.load();
   out.answers = std::move(answers);
